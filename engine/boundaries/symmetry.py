@@ -1,0 +1,46 @@
+"""Symmetry planes by mirror ghosts: every particle within the kernel support of a plane gets a mirror
+image (position reflected, normal velocity and the shear stresses with one normal index negated).
+
+Ghosts are rebuilt every step after the sort; a ghost keeps its source's kind and carries the plane's
+index in ghost_plane. Planes are applied in order over particles and earlier ghosts, so two planes
+(quarter models) also produce the corner images.
+"""
+from __future__ import annotations
+
+from engine import errors
+from engine._jit import serial
+from engine.particles.fields import GPLANE, POS, POS0, SDEV, VBC, VEL, XSPH
+
+# shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
+_FLIP_A = (3, 3, 4)
+_FLIP_B = (4, 5, 5)
+
+
+@serial
+def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flags):
+    """Append ghosts after the n particles; returns the new particle count."""
+    capacity = real.shape[1]
+    total = n
+    for k in range(plane_axis.size):
+        a = plane_axis[k]
+        c = plane_position[k]
+        upto = total
+        for i in range(upto):
+            d = real[POS + a, i] - c
+            if d < 0.0 or d >= support:
+                continue
+            if total >= capacity:
+                flags[errors.CAPACITY] = 1
+                return total
+            g = total
+            real[:, g] = real[:, i]
+            ints[:, g] = ints[:, i]
+            real[POS + a, g] = 2.0 * c - real[POS + a, i]
+            real[POS0 + a, g] = 2.0 * c - real[POS0 + a, i]
+            for row in (VEL, VBC, XSPH):
+                real[row + a, g] = -real[row + a, i]
+            real[SDEV + _FLIP_A[a], g] = -real[SDEV + _FLIP_A[a], i]
+            real[SDEV + _FLIP_B[a], g] = -real[SDEV + _FLIP_B[a], i]
+            ints[GPLANE, g] = k
+            total += 1
+    return total

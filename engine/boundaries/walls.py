@@ -1,0 +1,56 @@
+"""Fixed wall particles: pressure and velocity extrapolated from the neighbouring particles.
+
+Adami, Hu & Adams (2012), J. Comput. Phys. 231:7057, eqs. 22 and 27: a wall particle w takes
+p_w = (sum_f p_f W_wf + g . sum_f rho_f r_wf W_wf) / sum_f W_wf, with r_wf = r_w - r_f, so the wall holds
+the fluid up against gravity without a gap (clipped at zero: walls never pull); its velocity seen by the viscous term is 2 v_w - v~ (no-slip,
+v~ the Shepard-averaged neighbour velocity) or the fluid's own velocity (free-slip: no viscous shear).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine._jit import parallel_kernel, prange
+from engine.particles import materials as M
+from engine.particles.fields import DYNAMIC, KIND, MAT, POS, PRES, RHO, VBC, VEL, WALL
+from engine.sph.kernels import kernel_value
+from engine.sph.neighbours import neighbour_rows
+from engine.sph.rates import density_in_eos
+
+
+@parallel_kernel
+def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
+    """Pressure, display density and viscous velocity of every wall particle in [0, n)."""
+    for w in prange(n):
+        if ints[KIND, w] != WALL:
+            continue
+        ranges = np.empty((2, 25), dtype=np.int64)
+        xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
+        n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
+        w_sum = p_sum = rho_sum = 0.0
+        vx = vy = vz = 0.0
+        for rr in range(n_ranges):
+            for f in range(ranges[0, rr], ranges[1, rr]):
+                if ints[KIND, f] != DYNAMIC:
+                    continue
+                dx, dy, dz = xw - real[POS, f], yw - real[POS + 1, f], zw - real[POS + 2, f]
+                r2 = dx * dx + dy * dy + dz * dz
+                if r2 >= prm.support * prm.support:
+                    continue
+                wgt = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma)
+                w_sum += wgt
+                # gravity (0, 0, -g) . r_wf
+                p_sum += (real[PRES, f] - prm.gravity * dz * real[RHO, f]) * wgt
+                rho_sum += density_in_eos(0.0, table[ints[MAT, f]]) * wgt
+                vx += real[VEL, f] * wgt
+                vy += real[VEL + 1, f] * wgt
+                vz += real[VEL + 2, f] * wgt
+        if w_sum > 0.0:
+            real[PRES, w] = max(p_sum / w_sum, 0.0)  # a wall pushes, never pulls fluid (no tension)
+            real[RHO, w] = rho_sum / w_sum
+            real[VBC, w] = -vx / w_sum
+            real[VBC + 1, w] = -vy / w_sum
+            real[VBC + 2, w] = -vz / w_sum
+        else:
+            real[PRES, w] = 0.0
+            real[RHO, w] = table[ints[MAT, w], M.RHO0]
+            real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0

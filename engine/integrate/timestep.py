@@ -1,0 +1,66 @@
+"""The adaptive time step and the stability checks that go with it.
+
+dt = min(cfl h / max(c_i + |v_i|), 0.25 sqrt(h / max|a_i|), 0.125 h^2 / max nu_i)
+(Monaghan 1992 CFL and force limits; Morris et al. 1997 viscous limit). The binding limit is reported.
+"""
+from __future__ import annotations
+
+import math
+
+from engine import errors
+from engine._jit import parallel_kernel, prange, serial
+from engine.particles import materials as M
+from engine.particles.fields import ACC, DYNAMIC, GPLANE, KIND, MAT, POS, RHO, VEL
+
+CFL_LIMIT = 0
+FORCE_LIMIT = 1
+VISCOUS_LIMIT = 2
+LIMIT_NAMES = ("cfl", "force", "viscous")
+
+
+@parallel_kernel
+def _reduce(real, ints, n, table):
+    signal = 0.0
+    acc = 0.0
+    nu = 0.0
+    bad = 0
+    nonpositive = 0
+    for i in prange(n):
+        if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+            continue
+        v2 = real[VEL, i] ** 2 + real[VEL + 1, i] ** 2 + real[VEL + 2, i] ** 2
+        a2 = real[ACC, i] ** 2 + real[ACC + 1, i] ** 2 + real[ACC + 2, i] ** 2
+        rho = real[RHO, i]
+        check = v2 + a2 + rho + real[POS, i] + real[POS + 1, i] + real[POS + 2, i]
+        if not math.isfinite(check):
+            bad += 1
+            continue
+        if rho <= 0.0:
+            nonpositive += 1
+            continue
+        row = table[ints[MAT, i]]
+        signal = max(signal, row[M.SOUND] + math.sqrt(v2))
+        acc = max(acc, math.sqrt(a2))
+        nu = max(nu, row[M.VISC] / rho)
+    return signal, acc, nu, bad, nonpositive
+
+
+@serial
+def stable_dt(real, ints, n, table, prm, flags):
+    """Stable dt [s] and the index of the binding limit; sets the NaN, negative-density and collapse flags."""
+    signal, acc, nu, bad, nonpositive = _reduce(real, ints, n, table)
+    if bad > 0:
+        flags[errors.NAN] = 1
+    if nonpositive > 0:
+        flags[errors.NEGATIVE_DENSITY] = 1
+    cfl = prm.cfl * prm.h / signal if signal > 0.0 else 1e30
+    force = 0.25 * math.sqrt(prm.h / acc) if acc > 0.0 else 1e30
+    visc = 0.125 * prm.h * prm.h / nu if nu > 0.0 else 1e30
+    dt, limit = cfl, CFL_LIMIT
+    if force < dt:
+        dt, limit = force, FORCE_LIMIT
+    if visc < dt:
+        dt, limit = visc, VISCOUS_LIMIT
+    if dt < prm.min_dt:
+        flags[errors.DT_COLLAPSE] = 1
+    return dt, limit

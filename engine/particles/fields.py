@@ -1,0 +1,108 @@
+"""The field registry: one place defines every per-particle field (components, dtype, unit, output name).
+
+Storage is struct-of-arrays inside two blocks: `real` (float64, one row per scalar component) and `ints`
+(int32). A field's rows are contiguous, so `real[VELOCITY:VELOCITY + 3]` is a (3, N) view and
+`real[DENSITY]` a contiguous (N,) array. The row constants below are plain module integers, which Numba
+freezes at compile time (the cache folder is keyed on the engine's source hash, see engine/_jit.py).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class FieldDef:
+    """One per-particle field."""
+
+    name: str
+    components: int
+    dtype: type
+    unit: str
+    output: bool  # written to result.h5 snapshots
+    checkpoint: bool = True  # needed to restart a run
+
+
+FIELDS: tuple[FieldDef, ...] = (
+    FieldDef("position", 3, np.float64, "m", False),  # written as the VTK Points
+    FieldDef("velocity", 3, np.float64, "m/s", True),
+    FieldDef("acceleration", 3, np.float64, "m/s^2", False, False),
+    FieldDef("acceleration_previous", 3, np.float64, "m/s^2", False, False),
+    FieldDef("density", 1, np.float64, "kg/m^3", True),
+    FieldDef("density_rate", 1, np.float64, "kg/(m^3 s)", False, False),
+    FieldDef("density_rate_previous", 1, np.float64, "kg/(m^3 s)", False, False),
+    FieldDef("pressure", 1, np.float64, "Pa", True),
+    FieldDef("mass", 1, np.float64, "kg", True),
+    FieldDef("deviatoric_stress", 6, np.float64, "Pa", True),  # xx, yy, zz, xy, xz, yz
+    FieldDef("deviatoric_stress_rate", 6, np.float64, "Pa/s", False, False),
+    FieldDef("deviatoric_stress_rate_previous", 6, np.float64, "Pa/s", False, False),
+    FieldDef("strain", 1, np.float64, "-", True),  # accumulated equivalent strain
+    FieldDef("strain_rate", 1, np.float64, "1/s", False, False),  # equivalent strain rate
+    FieldDef("damage", 1, np.float64, "-", True),
+    FieldDef("internal_energy", 1, np.float64, "J/kg", True),
+    FieldDef("internal_energy_rate", 1, np.float64, "W/kg", False, False),
+    FieldDef("temperature", 1, np.float64, "K", True),
+    FieldDef("initial_position", 3, np.float64, "m", True),
+    FieldDef("failure_time", 1, np.float64, "s", True),  # -1 while intact
+    FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
+    FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
+    FieldDef("material_id", 1, np.int32, "-", True),
+    FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC or WALL
+    FieldDef("failed", 1, np.int32, "-", True),
+    FieldDef("phase", 1, np.int32, "-", True),  # soil-water two-phase label (later)
+    FieldDef("wall_condition", 1, np.int32, "-", False),  # NO_SLIP or FREE_SLIP (wall particles)
+    FieldDef("ghost_plane", 1, np.int32, "-", False, False),  # symmetry plane of a ghost
+)
+
+# particle kinds
+DYNAMIC = 0  # integrated in time (fluid or solid)
+WALL = 1  # fixed boundary particle
+# A ghost (mirror image across a symmetry plane, rebuilt every step) keeps its source's kind and has
+# ghost_plane >= 0; every other particle has ghost_plane = -1.
+NO_SLIP = 0
+FREE_SLIP = 1
+
+
+def _rows() -> tuple[dict[str, int], int, int]:
+    rows, n_real, n_int = {}, 0, 0
+    for f in FIELDS:
+        if f.dtype == np.float64:
+            rows[f.name], n_real = n_real, n_real + f.components
+        else:
+            rows[f.name], n_int = n_int, n_int + f.components
+    return rows, n_real, n_int
+
+
+ROW, N_REAL_ROWS, N_INT_ROWS = _rows()
+BY_NAME = {f.name: f for f in FIELDS}
+
+# Row constants for jitted code (frozen at compile time).
+POS = ROW["position"]
+VEL = ROW["velocity"]
+ACC = ROW["acceleration"]
+ACC_PREV = ROW["acceleration_previous"]
+RHO = ROW["density"]
+DRHO = ROW["density_rate"]
+DRHO_PREV = ROW["density_rate_previous"]
+PRES = ROW["pressure"]
+MASS = ROW["mass"]
+SDEV = ROW["deviatoric_stress"]
+DSDEV = ROW["deviatoric_stress_rate"]
+DSDEV_PREV = ROW["deviatoric_stress_rate_previous"]
+STRAIN = ROW["strain"]
+DSTRAIN = ROW["strain_rate"]
+DAMAGE = ROW["damage"]
+ENERGY = ROW["internal_energy"]
+DENERGY = ROW["internal_energy_rate"]
+TEMP = ROW["temperature"]
+POS0 = ROW["initial_position"]
+TFAIL = ROW["failure_time"]
+XSPH = ROW["xsph_velocity"]
+VBC = ROW["boundary_velocity"]
+MAT = ROW["material_id"]
+KIND = ROW["kind"]
+FAILED = ROW["failed"]
+PHASE = ROW["phase"]
+WALLCOND = ROW["wall_condition"]
+GPLANE = ROW["ghost_plane"]

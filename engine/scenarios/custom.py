@@ -1,0 +1,101 @@
+"""The `custom` scenario: boxes and cylinders of materials inside wall boxes, tanks and symmetry planes."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.particles import materials as M
+from engine.particles.fields import DYNAMIC, FREE_SLIP, NO_SLIP, WALL
+from engine.particles.materials import build_material_table
+from engine.scenarios import geometry as geo
+from engine.scenarios.state import InitialState, ParticleBlock, assemble, hydrostatic_density
+from engine.spec.models import BoxBody, CustomSpec, Tank, WallBox
+
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def _body_points(spec: CustomSpec, body) -> np.ndarray:
+    dx, dim = spec.particle_spacing, spec.dimension
+    if isinstance(body, BoxBody):
+        return geo.lattice_box(spec.vector(body.lower, "lower"), spec.vector(body.upper, "upper"), dx, dim)
+    return geo.lattice_cylinder(spec.vector(body.center, "center"), body.radius, body.length, dx, dim)
+
+
+def _wall_points(spec: CustomSpec, wall) -> np.ndarray:
+    dx, dim = spec.particle_spacing, spec.dimension
+    if isinstance(wall, Tank):
+        return geo.tank_walls(spec.vector(wall.inner_lower, "inner_lower"),
+                              spec.vector(wall.inner_upper, "inner_upper"), wall.layers, dx, dim)
+    return geo.lattice_box(spec.vector(wall.lower, "lower"), spec.vector(wall.upper, "upper"), dx, dim)
+
+
+def reference_velocity(spec: CustomSpec) -> float:
+    """Largest expected speed [m/s]: initial body speeds and the free-fall speed sqrt(2 g H) of the
+    tallest body; 10x this sets unspecified fluid sound speeds (weakly compressible, Mach <= 0.1)."""
+    speeds = [math.dist((0, 0, 0), spec.vector(b.velocity, "velocity")) for b in spec.bodies]
+    heights = [float(np.ptp(_body_points(spec, b)[:, 2])) + spec.particle_spacing for b in spec.bodies]
+    return max(max(speeds), math.sqrt(2.0 * spec.gravity * max(heights)), 1e-3)
+
+
+def build_custom(spec: CustomSpec) -> InitialState:
+    """Particle set of a custom spec: walls first, then bodies in order (overlapping points dropped)."""
+    v_ref = reference_velocity(spec)
+    materials = build_material_table(spec.materials, v_ref)
+    dx, dim = spec.particle_spacing, spec.dimension
+    blocks: list[ParticleBlock] = []
+    placed = np.empty((0, 3))
+    for wall in spec.walls:
+        pts = geo.drop_overlaps(placed, _wall_points(spec, wall), dx)
+        cond = FREE_SLIP if wall.condition == "free_slip" else NO_SLIP
+        blocks.append(ParticleBlock(points=pts, kind=WALL, material_id=0, wall_condition=cond))
+        placed = np.concatenate([placed, pts])
+    for body in spec.bodies:
+        pts = _body_points(spec, body)
+        for wall in spec.walls:
+            if isinstance(wall, WallBox):
+                pts = pts[~geo.inside_box(pts, spec.vector(wall.lower, "l"), spec.vector(wall.upper, "u"), dim)]
+        pts = geo.drop_overlaps(placed, pts, dx)
+        mid = materials.id_of(body.material)
+        row = materials.table[mid]
+        velocity = spec.vector(body.velocity, "velocity")
+        density = None
+        if row[M.IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts):
+            density = hydrostatic_density(pts, pts[:, 2].max() + 0.5 * dx, row, spec.gravity)
+        blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density))
+        placed = np.concatenate([placed, pts])
+    planes = [(AXES[p.axis], p.position) for p in spec.symmetry_planes]
+    domain = None
+    if spec.domain is not None:
+        domain = (np.array(spec.vector(spec.domain.lower, "lower")), np.array(spec.vector(spec.domain.upper, "u")))
+        if dim == 2:
+            domain[0][1], domain[1][1] = -1.0, 1.0
+    return assemble(spec, blocks, materials, planes=planes, domain=domain,
+                    resolved={"reference_velocity_m_s": v_ref})
+
+
+def _lattice_count(spec: CustomSpec, lower, upper) -> int:
+    axes = (0, 2) if spec.dimension == 2 else (0, 1, 2)
+    return math.prod(max(round((upper[a] - lower[a]) / spec.particle_spacing), 1) for a in axes)
+
+
+def estimate_custom(spec: CustomSpec) -> int:
+    """Particle count of a custom spec from lattice sizes alone (no arrays: safe for huge specs)."""
+    dx, total = spec.particle_spacing, 0
+    for body in spec.bodies:
+        if isinstance(body, BoxBody):
+            total += _lattice_count(spec, spec.vector(body.lower, "l"), spec.vector(body.upper, "u"))
+        elif spec.dimension == 2:
+            total += round(math.pi * body.radius ** 2 / dx ** 2)
+        else:
+            total += round(math.pi * body.radius ** 2 * max(body.length, dx) / dx ** 3)
+    for wall in spec.walls:
+        if isinstance(wall, Tank):
+            lo, hi = spec.vector(wall.inner_lower, "l"), spec.vector(wall.inner_upper, "u")
+            pad = wall.layers * dx
+            outer_lo = [lo[0] - pad, lo[1] - pad, lo[2] - pad]
+            outer_hi = [hi[0] + pad, hi[1] + pad, hi[2]]
+            total += _lattice_count(spec, outer_lo, outer_hi) - _lattice_count(spec, lo, hi)
+        else:
+            total += _lattice_count(spec, spec.vector(wall.lower, "l"), spec.vector(wall.upper, "u"))
+    return total

@@ -1,0 +1,122 @@
+"""The built particle set of a scenario (InitialState) and the assembly every scenario builder shares."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine import errors
+from engine.integrate.loop import Buffers, Geometry
+from engine.particles import materials as M
+from engine.particles.fields import DYNAMIC, WALL
+from engine.particles.materials import MaterialTable
+from engine.particles.particle_set import allocate, set_field
+from engine.physics import eos
+from engine.spec.models import ScenarioBase
+from engine.sph.kernels import KERNELS, SUPPORT, kernel_value, normalisation
+from engine.sph.neighbours import CellGrid, make_grid
+from engine.sph.params import SolverParams
+
+
+@dataclass
+class ParticleBlock:
+    """Particles of one body or wall before assembly."""
+
+    points: np.ndarray  # (n, 3) [m]
+    kind: int  # DYNAMIC or WALL
+    material_id: int
+    velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m/s]
+    density: np.ndarray | None = None  # (n,) [kg/m^3]; None: the material's rho0
+    wall_condition: int = 0
+
+
+@dataclass
+class InitialState:
+    """Everything the time loop needs, built from a spec."""
+
+    spec: ScenarioBase
+    buffers: Buffers
+    n: int  # particles in use (no ghosts yet)
+    materials: MaterialTable
+    params: SolverParams
+    grid: CellGrid
+    geometry: Geometry
+    probe_names: list[str]
+    resolved: dict = field(default_factory=dict)  # derived numbers reported in metrics.json
+
+
+def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0, 0.0)) -> SolverParams:
+    """SolverParams of a spec (h = smoothing_ratio dx)."""
+    num = spec.numerics
+    dx, dim = spec.particle_spacing, spec.dimension
+    kind = KERNELS[num.kernel]
+    h = num.smoothing_ratio * dx
+    sigma = normalisation(kind, dim, h)
+    return SolverParams(dimension=dim, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, spacing=dx,
+                        particle_volume=dx ** dim, w_spacing=float(kernel_value(dx / h, kind, sigma)),
+                        gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
+                        density_diffusion=num.density_diffusion, cfl=num.cfl, min_dt=num.min_dt,
+                        repulsion_strength=float(repulsion[0]), repulsion_range=float(repulsion[1]),
+                        domain_lower=np.asarray(domain_lower, float), domain_upper=np.asarray(domain_upper, float))
+
+
+def hydrostatic_density(points: np.ndarray, top: float, row: np.ndarray, gravity: float) -> np.ndarray:
+    """Density [kg/m^3] of fluid at rest under a free surface at z = top (Tait EOS inverted)."""
+    p = row[M.RHO0] * gravity * np.maximum(top - points[:, 2], 0.0)
+    if row[M.EOS] != eos.TAIT:
+        return np.full(len(points), row[M.RHO0])
+    return row[M.RHO0] * (1.0 + p / row[M.STIFF]) ** (1.0 / row[M.GAMMA])
+
+
+def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[np.ndarray, np.ndarray]:
+    """Bounds of all particles plus 50 % of the extent (at least 4 support radii) on every side."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    margin = np.maximum(0.5 * (hi - lo), 4.0 * support)
+    lo, hi = lo - margin, hi + margin
+    if dimension == 2:
+        lo[1], hi[1] = -support, support
+    return lo, hi
+
+
+def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: MaterialTable, *,
+             planes: list[tuple[int, float]], domain: tuple[np.ndarray, np.ndarray] | None,
+             extra_capacity: int = 0, repulsion=(0.0, 0.0), resolved: dict | None = None) -> InitialState:
+    """Pack particle blocks into buffers sized for ghosts and `extra_capacity` more particles."""
+    points = np.concatenate([b.points for b in blocks])
+    n = len(points)
+    support = SUPPORT * spec.numerics.smoothing_ratio * spec.particle_spacing
+    lo, hi = domain if domain is not None else default_domain(points, support, spec.dimension)
+    prm = solver_params(spec, lo, hi, repulsion)
+    near = sum(int(np.sum(np.abs(points[:, axis] - pos) < 2.0 * prm.support)) for axis, pos in planes)
+    capacity = n + extra_capacity + (3 * near + 1024 if planes else 0)
+    real, ints = allocate(capacity)
+    start = 0
+    for b in blocks:
+        count = len(b.points)
+        row = materials.table[b.material_id]
+        rho = b.density if b.density is not None else np.full(count, row[M.RHO0])
+        set_field(real, ints, "position", b.points, start)
+        set_field(real, ints, "initial_position", b.points, start)
+        set_field(real, ints, "velocity", np.tile(b.velocity, (count, 1)), start)
+        set_field(real, ints, "density", rho, start)
+        set_field(real, ints, "mass", rho * prm.particle_volume, start)
+        set_field(real, ints, "material_id", np.full(count, b.material_id), start)
+        set_field(real, ints, "kind", np.full(count, b.kind), start)
+        set_field(real, ints, "wall_condition", np.full(count, b.wall_condition), start)
+        set_field(real, ints, "temperature", np.full(count, 293.15), start)
+        start += count
+    grid = make_grid(lo, hi, prm.support, spec.dimension)
+    buffers = Buffers(real=real, ints=ints, real_alt=np.empty_like(real), ints_alt=np.empty_like(ints),
+                      art_stress=np.zeros((6, capacity)), cells=np.empty(capacity, np.int64),
+                      order=np.empty(capacity, np.int64), counts=np.empty(grid.start.size + 1, np.int64),
+                      flags=errors.new_flags())
+    probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
+    geometry = Geometry(plane_axis=np.array([a for a, _ in planes], dtype=np.int64),
+                        plane_position=np.array([p for _, p in planes], dtype=np.float64), probes=probes)
+    info = {"smoothing_length_m": prm.h, "particles": n, "dynamic_particles": int(sum(
+        len(b.points) for b in blocks if b.kind == DYNAMIC)), "wall_particles": int(sum(
+            len(b.points) for b in blocks if b.kind == WALL)), "capacity": capacity,
+        "sound_speed_m_s": {name: float(materials.table[i, M.SOUND]) for i, name in enumerate(materials.names)},
+        "domain_lower_m": lo.tolist(), "domain_upper_m": hi.tolist(), **(resolved or {})}
+    return InitialState(spec=spec, buffers=buffers, n=n, materials=materials, params=prm, grid=grid,
+                        geometry=geometry, probe_names=[p.name for p in spec.probes], resolved=info)

@@ -1,0 +1,76 @@
+"""Scenario specs: parse, validate, export JSON Schema, apply `--set` overrides."""
+from __future__ import annotations
+
+import json
+import tomllib
+from pathlib import Path
+from typing import Any
+
+from pydantic import TypeAdapter, ValidationError
+
+from engine.spec.models import SCENARIO_MODELS, CustomSpec, ScenarioBase
+
+__all__ = ["ScenarioBase", "CustomSpec", "SCENARIO_MODELS", "parse_spec", "load_spec", "apply_overrides",
+           "scenario_schemas", "json_schema", "ValidationError", "format_validation_error"]
+
+
+def _union():
+    models = tuple(SCENARIO_MODELS.values())
+    if len(models) == 1:
+        return models[0]
+    from engine.spec.models import _tagged
+    return _tagged("custom", "scenario", *models)
+
+
+def parse_spec(data: dict[str, Any]) -> ScenarioBase:
+    """Validate a spec mapping; raises pydantic.ValidationError naming each bad field."""
+    return TypeAdapter(_union()).validate_python(data)
+
+
+def read_spec_file(path: Path) -> dict[str, Any]:
+    """Read a TOML or JSON spec file into a plain mapping."""
+    text = Path(path).read_text()
+    return tomllib.loads(text) if Path(path).suffix == ".toml" else json.loads(text)
+
+
+def apply_overrides(data: dict[str, Any], overrides: list[str]) -> dict[str, Any]:
+    """Apply `a.b=value` overrides (value parsed as JSON, else kept as a string); list items by index."""
+    data = json.loads(json.dumps(data))
+    for item in overrides:
+        path, sep, raw = item.partition("=")
+        if not sep or not path:
+            raise ValueError(f"--set {item!r}: expected dotted.path=value")
+        try:
+            value = json.loads(raw)
+        except json.JSONDecodeError:
+            value = raw
+        node: Any = data
+        keys = path.split(".")
+        for key in keys[:-1]:
+            node = node[int(key)] if isinstance(node, list) else node.setdefault(key, {})
+        last = keys[-1]
+        if isinstance(node, list):
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return data
+
+
+def load_spec(path: Path, overrides: list[str] | None = None) -> ScenarioBase:
+    """Read, override and validate a spec file."""
+    return parse_spec(apply_overrides(read_spec_file(path), overrides or []))
+
+
+def scenario_schemas() -> dict[str, dict]:
+    """JSON Schema of each scenario kind, by its tag."""
+    return {name: model.model_json_schema() for name, model in SCENARIO_MODELS.items()}
+
+
+def json_schema() -> dict:
+    """JSON Schema of the scenario spec union."""
+    return TypeAdapter(_union()).json_schema()
+
+
+def format_validation_error(err: ValidationError) -> list[dict[str, str]]:
+    """Each error as {field: dotted path, reason: message}."""
+    return [{"field": ".".join(str(p) for p in e["loc"]) or "(root)", "reason": e["msg"]} for e in err.errors()]

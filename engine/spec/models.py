@@ -1,0 +1,222 @@
+"""Frozen pydantic scenario specs: the one definition of a scenario used by the CLI, the API and the job store.
+
+Conventions: SI units everywhere; vertical is the last coordinate (z). A 2D scenario lives in the x–z
+plane, so every vector in a 2D spec has two components (x, z); 3D vectors have three (x, y, z).
+"""
+from __future__ import annotations
+
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+
+Vector = tuple[float, ...]
+
+
+def _tagged(default: str, field: str, *models: type) -> object:
+    """A discriminated union on `field` whose tag may be omitted (then `default`)."""
+    def pick(value: object) -> str:
+        return value.get(field, default) if isinstance(value, dict) else getattr(value, field, default)
+    return Annotated[Union[tuple(Annotated[m, Tag(m.model_fields[field].default)] for m in models)],
+                     Discriminator(pick)]
+
+
+class Frozen(BaseModel):
+    """Base for every spec model: immutable, unknown fields rejected."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+# --------------------------------------------------------------------------------------------- materials
+class FluidMaterial(Frozen):
+    """Weakly compressible water (paper 000 eqs. 7–12) with the Tait EOS (eq. 9)."""
+
+    model: Literal["fluid"] = "fluid"
+    density: float = Field(1000.0, gt=0, description="Reference density rho0 [kg/m^3].")
+    sound_speed: float | None = Field(
+        None, gt=0,
+        description="Sound speed c0 [m/s] setting the Tait stiffness B = rho0 c0^2 / gamma. "
+        "None: 10 x the scenario's reference velocity (weakly compressible rule); 1480 is physical water.")
+    tait_gamma: float = Field(7.0, gt=1, description="Tait exponent gamma [-] (paper 000 eq. 9: 7).")
+    viscosity: float = Field(1.0e-3, ge=0, description="Dynamic viscosity mu [Pa s] (laminar term, "
+                             "paper 004 eq. 32; water 1.0e-3).")
+    av_alpha: float = Field(0.01, ge=0, description="Monaghan artificial viscosity alpha [-] "
+                            "(paper 000 eqs. 16–18: 0.01 for water).")
+    av_beta: float = Field(0.0, ge=0, description="Monaghan artificial viscosity beta [-] (paper 000: 0).")
+
+
+class ElasticMaterial(Frozen):
+    """Linear elastic solid: Hooke EOS (paper 000 eq. 13), Jaumann-rate deviatoric stress (eq. 15)."""
+
+    model: Literal["elastic"] = "elastic"
+    density: float = Field(2000.0, gt=0, description="Reference density rho0 [kg/m^3].")
+    young_modulus: float = Field(7.7e9, gt=0, description="Young's modulus E [Pa].")
+    poisson_ratio: float = Field(0.2, gt=-1.0, lt=0.5, description="Poisson's ratio nu [-], -1 < nu < 0.5.")
+    av_alpha: float = Field(2.5, ge=0, description="Artificial viscosity alpha [-] (paper 000: 2.5 for rock).")
+    av_beta: float = Field(2.5, ge=0, description="Artificial viscosity beta [-] (paper 000: 2.5 for rock).")
+    artificial_stress: float = Field(0.3, ge=0, le=1, description="Monaghan/Gray tensile-instability "
+                                     "correction factor epsilon [-] (0 switches it off).")
+
+    @property
+    def bulk_modulus(self) -> float:
+        """K = E / (3 (1 - 2 nu)) [Pa]."""
+        return self.young_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
+
+    @property
+    def shear_modulus(self) -> float:
+        """G = E / (2 (1 + nu)) [Pa]."""
+        return self.young_modulus / (2.0 * (1.0 + self.poisson_ratio))
+
+
+Material = _tagged("fluid", "model", FluidMaterial, ElasticMaterial)
+
+
+# ---------------------------------------------------------------------------------------------- geometry
+class BoxBody(Frozen):
+    """An axis-aligned box filled with particles of one material on a cubic lattice of the spacing."""
+
+    shape: Literal["box"] = "box"
+    material: str = Field("water", description="Name of a material in the scenario's `materials`.")
+    lower: Vector = Field(description="Lower corner [m] (2 components in 2D: x, z; 3 in 3D).")
+    upper: Vector = Field(description="Upper corner [m].")
+    velocity: Vector | None = Field(None, description="Initial velocity [m/s]; None is at rest.")
+
+
+class CylinderBody(Frozen):
+    """A circular cylinder (a disc in 2D) filled with particles of one material."""
+
+    shape: Literal["cylinder"] = "cylinder"
+    material: str = Field("water", description="Name of a material in the scenario's `materials`.")
+    center: Vector = Field(description="Centre of the base [m] (2D: centre of the disc).")
+    radius: float = Field(gt=0, description="Radius [m].")
+    length: float = Field(0.0, ge=0, description="Length along +z [m] (3D only; ignored in 2D).")
+    velocity: Vector | None = Field(None, description="Initial velocity [m/s]; None is at rest.")
+
+
+Body = _tagged("box", "shape", BoxBody, CylinderBody)
+
+
+class WallBox(Frozen):
+    """A solid box of fixed boundary particles (several layers when thick)."""
+
+    shape: Literal["box"] = "box"
+    lower: Vector = Field(description="Lower corner of the solid region [m].")
+    upper: Vector = Field(description="Upper corner of the solid region [m].")
+    condition: Literal["no_slip", "free_slip"] = Field("no_slip", description="Tangential condition.")
+
+
+class Tank(Frozen):
+    """An open-topped tank: floor and side walls of `layers` particle layers around an inner box."""
+
+    shape: Literal["tank"] = "tank"
+    inner_lower: Vector = Field(description="Lower corner of the fluid space inside the tank [m].")
+    inner_upper: Vector = Field(description="Upper corner of the fluid space [m] (top is open).")
+    layers: int = Field(3, ge=1, le=6, description="Wall thickness in particle layers [-] "
+                        "(3 covers the kernel support of 2h at h = 1.3 dx).")
+    condition: Literal["no_slip", "free_slip"] = Field("no_slip", description="Tangential condition.")
+
+
+Wall = _tagged("box", "shape", WallBox, Tank)
+
+
+class SymmetryPlane(Frozen):
+    """A mirror plane normal to a coordinate axis; particles on the negative side are mirrored."""
+
+    axis: Literal["x", "y"] = Field(description="Normal axis of the plane (y only in 3D).")
+    position: float = Field(0.0, description="Coordinate of the plane [m]; the model lies above it.")
+
+
+class Probe(Frozen):
+    """A named point that records kernel-interpolated pressure and velocity over time."""
+
+    name: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]{0,31}$", description="Column prefix in timeseries.csv.")
+    position: Vector = Field(description="Probe position [m].")
+
+
+class Domain(Frozen):
+    """Box outside which a particle counts as escaped (a stability stop)."""
+
+    lower: Vector = Field(description="Lower corner [m].")
+    upper: Vector = Field(description="Upper corner [m].")
+
+
+class Numerics(Frozen):
+    """Discretisation and time-stepping choices."""
+
+    kernel: Literal["cubic_spline", "wendland_c2"] = Field("cubic_spline", description="Smoothing kernel.")
+    smoothing_ratio: float = Field(1.3, ge=1.0, le=2.0, description="h / particle spacing [-].")
+    cfl: float = Field(0.25, gt=0, le=0.5, description="Courant number for dt = cfl h / (c + |v|) [-].")
+    xsph_epsilon: float = Field(0.0, ge=0, le=1, description="XSPH velocity smoothing epsilon [-] "
+                                "(paper 004; 0 is off).")
+    density_diffusion: float = Field(0.1, ge=0, le=1, description="delta-SPH density diffusion "
+                                     "coefficient delta [-] (Molteni & Colagrossi 2009; 0 is off).")
+    min_dt: float = Field(1e-12, gt=0, description="dt below this [s] stops the run as a dt collapse.")
+
+
+# ------------------------------------------------------------------------------------------- scenarios
+def _default_materials() -> dict[str, Material]:
+    return {"water": FluidMaterial()}
+
+
+class ScenarioBase(Frozen):
+    """Fields every scenario shares."""
+
+    title: str = Field("", max_length=200, description="Free text shown in outputs.")
+    dimension: Literal[2, 3] = Field(2, description="2 (x–z plane, plane strain for solids) or 3.")
+    particle_spacing: float = Field(gt=0, description="Lattice spacing dx [m].")
+    end_time: float = Field(gt=0, description="Simulated time to reach [s].")
+    output_interval: float = Field(gt=0, description="Simulated time between snapshots [s].")
+    gravity: float = Field(9.81, ge=0, description="Gravitational acceleration along -z [m/s^2].")
+    numerics: Numerics = Field(default_factory=Numerics, description="Numerical settings.")
+    probes: list[Probe] = Field(default_factory=list, description="Points recorded every step.")
+
+    def vector(self, v: Vector | None, name: str) -> tuple[float, float, float]:
+        """A spec vector as (x, y, z) [same unit]; 2D vectors (x, z) get y = 0."""
+        if v is None:
+            return (0.0, 0.0, 0.0)
+        if len(v) != self.dimension:
+            raise ValueError(f"{name}: needs {self.dimension} components, got {len(v)}")
+        return (v[0], 0.0, v[1]) if self.dimension == 2 else (v[0], v[1], v[2])
+
+
+class CustomSpec(ScenarioBase):
+    """Boxes and cylinders of materials in walls and symmetry planes: the general-purpose scenario."""
+
+    scenario: Literal["custom"] = "custom"
+    materials: dict[str, Material] = Field(default_factory=_default_materials,
+                                           description="Materials by name.")
+    bodies: list[Body] = Field(min_length=1, description="Regions filled with particles.")
+    walls: list[Wall] = Field(default_factory=list, description="Fixed boundary-particle regions.")
+    symmetry_planes: list[SymmetryPlane] = Field(default_factory=list, description="Mirror planes.")
+    domain: Domain | None = Field(None, description="Escape box; None: geometry bounds plus 50 % margin.")
+
+    @model_validator(mode="after")
+    def _check(self) -> "CustomSpec":
+        for k, body in enumerate(self.bodies):
+            if body.material not in self.materials:
+                raise ValueError(f"bodies.{k}.material: unknown material {body.material!r}; "
+                                 f"defined: {sorted(self.materials)}")
+        vectors = [(f"bodies.{k}.{f}", getattr(b, f)) for k, b in enumerate(self.bodies)
+                   for f in ("lower", "upper", "center", "velocity") if getattr(b, f, None) is not None]
+        vectors += [(f"walls.{k}.{f}", getattr(w, f)) for k, w in enumerate(self.walls)
+                    for f in ("lower", "upper", "inner_lower", "inner_upper") if hasattr(w, f)]
+        vectors += [(f"probes.{k}.position", p.position) for k, p in enumerate(self.probes)]
+        if self.domain is not None:
+            vectors += [("domain.lower", self.domain.lower), ("domain.upper", self.domain.upper)]
+        for name, v in vectors:
+            self.vector(v, name)
+        for name, lo, hi in ([(f"bodies.{k}", b.lower, b.upper) for k, b in enumerate(self.bodies)
+                              if isinstance(b, BoxBody)]
+                             + [(f"walls.{k}", getattr(w, "lower", getattr(w, "inner_lower", None)),
+                                 getattr(w, "upper", getattr(w, "inner_upper", None)))
+                                for k, w in enumerate(self.walls)]):
+            if any(a >= b for a, b in zip(lo, hi)):
+                raise ValueError(f"{name}: lower corner must be below the upper corner in every axis")
+        if self.dimension == 2 and any(p.axis == "y" for p in self.symmetry_planes):
+            raise ValueError("symmetry_planes: axis 'y' needs dimension 3")
+        if self.output_interval > self.end_time:
+            raise ValueError("output_interval: must not exceed end_time")
+        return self
+
+
+SCENARIO_MODELS: dict[str, type[ScenarioBase]] = {"custom": CustomSpec}
+"""Every scenario kind by its `scenario` tag; later scenarios register here."""

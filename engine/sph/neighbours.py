@@ -1,0 +1,159 @@
+"""Cell-linked list: particles binned by a counting sort into cells of side h, and reordered by cell.
+
+Cells are numbered x-fastest, so a run of cells along x is one contiguous index range after the
+reorder. A particle's neighbours are gathered row by row (rows along x in the y–z neighbourhood):
+rows wholly outside the support sphere are skipped and each row is clipped to the sphere's x-extent,
+which removes most wasted distance checks of the classic 27-cell scheme.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from engine import errors
+from engine._jit import inline, parallel_kernel, prange, serial
+from engine.particles.fields import GPLANE, POS
+
+CELLS_PER_SUPPORT = 2  # cell side = support radius / 2 = h
+
+
+class CellGrid(NamedTuple):
+    """A uniform grid over the domain and the start index of every cell in the sorted order.
+
+    origin: (3,) lower corner [m]; cell: side [m]; dims: (3,) cells per axis;
+    start: (n_cells + 1,) first particle of each cell; start[-1] = particles binned.
+    """
+
+    origin: np.ndarray
+    cell: float
+    dims: np.ndarray
+    start: np.ndarray
+
+
+def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, dimension: int) -> CellGrid:
+    """A grid with cells of side support / CELLS_PER_SUPPORT covering the box [lower, upper]."""
+    cell = support / CELLS_PER_SUPPORT
+    dims = np.maximum(np.ceil((upper - lower) / cell).astype(np.int64), 1)
+    if dimension == 2:
+        dims[1] = 1
+    n_cells = int(np.prod(dims))
+    if n_cells > 400_000_000:
+        raise ValueError(f"domain too large for the cell grid: {n_cells} cells of {cell} m")
+    return CellGrid(origin=np.asarray(lower, dtype=np.float64).copy(), cell=float(cell), dims=dims,
+                    start=np.zeros(n_cells + 1, dtype=np.int64))
+
+
+@inline
+def _axis_cell(x, origin, cell, dim):
+    c = int(math.floor((x - origin) / cell))
+    return min(max(c, 0), dim - 1)
+
+
+@inline
+def cell_index(real, i, grid):
+    """Cell of particle i, clamped to the grid; -1 when the particle is outside the grid or not finite."""
+    nx, ny, nz = grid.dims[0], grid.dims[1], grid.dims[2]
+    x, y, z = real[POS, i], real[POS + 1, i], real[POS + 2, i]
+    fx = (x - grid.origin[0]) / grid.cell
+    fz = (z - grid.origin[2]) / grid.cell
+    fy = (y - grid.origin[1]) / grid.cell if ny > 1 else 0.0
+    if not (0.0 <= fx < nx and 0.0 <= fy < max(ny, 1) and 0.0 <= fz < nz):
+        return -1
+    return int(fx) + nx * (int(fy) + ny * int(fz))
+
+
+@parallel_kernel
+def _bin(real, ints, n, grid, cells, drop_ghosts, flags):
+    n_cells = grid.start.size - 1
+    for i in prange(n):
+        c = cell_index(real, i, grid)
+        if c < 0:
+            flags[errors.ESCAPED] = 1
+            c = n_cells  # kept, in an overflow bin after every cell
+        if drop_ghosts and ints[GPLANE, i] >= 0:
+            c = n_cells + 1  # discarded
+        cells[i] = c
+
+
+@serial
+def _counting_order(cells, n, grid, order, counts):
+    """Stable counting sort of particles by cell; returns the number of particles kept."""
+    counts[:] = 0
+    for i in range(n):
+        counts[cells[i]] += 1
+    total = 0
+    for c in range(counts.size):
+        k = counts[c]
+        counts[c] = total
+        total += k
+    n_cells = grid.start.size - 1
+    grid.start[:] = counts[: n_cells + 1]
+    kept = counts[n_cells + 1]  # escaped particles stay (after all cells), ghosts are dropped
+    for i in range(n):
+        c = cells[i]
+        order[counts[c]] = i
+        counts[c] += 1
+    return kept
+
+
+@parallel_kernel
+def _permute(src, dst, order, n):
+    rows = src.shape[0]
+    for k in prange(n):
+        j = order[k]
+        for r in range(rows):
+            dst[r, k] = src[r, j]
+
+
+@serial
+def sort_by_cell(real, ints, real_out, ints_out, n, grid, drop_ghosts, scratch_cells, scratch_order,
+                 scratch_counts, flags):
+    """Bin particles [0, n) and write them reordered by cell into real_out/ints_out; returns the count kept.
+
+    Ghosts (ghost_plane >= 0) are dropped when `drop_ghosts`. Escaped particles raise errors.ESCAPED.
+    """
+    _bin(real, ints, n, grid, scratch_cells, drop_ghosts, flags)
+    kept = _counting_order(scratch_cells, n, grid, scratch_order, scratch_counts)
+    _permute(real, real_out, scratch_order, kept)
+    _permute(ints, ints_out, scratch_order, kept)
+    return kept
+
+
+@inline
+def neighbour_rows(x, y, z, grid, support, ranges):
+    """Fill `ranges` (2 x 25) with [first, end) index ranges of candidate neighbours of point (x, y, z).
+
+    Returns the number of ranges. Rows of cells along x whose y–z slab lies beyond `support` are skipped;
+    the others are clipped to the support sphere's x-extent.
+    """
+    nx, ny, nz = grid.dims[0], grid.dims[1], grid.dims[2]
+    cell = grid.cell
+    reach = CELLS_PER_SUPPORT
+    cy = _axis_cell(y, grid.origin[1], cell, ny)
+    cz = _axis_cell(z, grid.origin[2], cell, nz)
+    r2 = support * support
+    count = 0
+    ylo, yhi = (max(cy - reach, 0), min(cy + reach, ny - 1)) if ny > 1 else (0, 0)
+    for jz in range(max(cz - reach, 0), min(cz + reach, nz - 1) + 1):
+        z0 = grid.origin[2] + jz * cell
+        dz = z0 - z if z < z0 else (z - z0 - cell if z > z0 + cell else 0.0)
+        for jy in range(ylo, yhi + 1):
+            dy = 0.0
+            if ny > 1:
+                y0 = grid.origin[1] + jy * cell
+                dy = y0 - y if y < y0 else (y - y0 - cell if y > y0 + cell else 0.0)
+            rem = r2 - dz * dz - dy * dy
+            if rem < 0.0:
+                continue
+            half = math.sqrt(rem)
+            xlo = _axis_cell(x - half, grid.origin[0], cell, nx)
+            xhi = _axis_cell(x + half, grid.origin[0], cell, nx)
+            base = nx * (jy + ny * jz)
+            first, end = grid.start[base + xlo], grid.start[base + xhi + 1]
+            if end > first:
+                ranges[0, count] = first
+                ranges[1, count] = end
+                count += 1
+    return count

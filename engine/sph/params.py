@@ -1,0 +1,28 @@
+"""Solver parameters passed to every jitted loop (tunables are arguments, never globals)."""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+
+class SolverParams(NamedTuple):
+    """Scalars of one run, SI units."""
+
+    dimension: int  # 2 (x–z plane) or 3
+    kernel: int  # engine.sph.kernels.CUBIC_SPLINE or WENDLAND_C2
+    h: float  # smoothing length [m]
+    sigma: float  # kernel normalisation [1/m^dim]
+    support: float  # support radius 2h [m]
+    spacing: float  # initial particle spacing dx [m]
+    particle_volume: float  # dx^dim [m^dim] (wall particles)
+    w_spacing: float  # W(dx) for the artificial stress f = W(r) / W(dx)
+    gravity: float  # acceleration along -z [m/s^2]
+    xsph_epsilon: float  # XSPH epsilon [-]
+    density_diffusion: float  # delta-SPH delta [-]
+    cfl: float  # Courant number [-]
+    min_dt: float  # dt collapse threshold [s]
+    repulsion_strength: float  # D of paper 000 eq. 19 [m^2/s^2]; 0 is off
+    repulsion_range: float  # r0 of paper 000 eq. 19 [m]
+    domain_lower: np.ndarray  # (3,) escape box [m]
+    domain_upper: np.ndarray  # (3,)

@@ -1,0 +1,196 @@
+"""Pairwise rates of every dynamic particle: continuity, momentum, energy, stress rate, XSPH.
+
+One gather loop over neighbours serves water and solids (paper 000: "the same pairwise sums"):
+- continuity, paper 000 eq. 11, sum m_j v_ij . grad W: the form that pairs with the sigma / rho^2
+  momentum of eq. 12 so that the pressure work equals the change of EOS energy (a volume-form continuity
+  with this momentum does not conserve energy and feeds acoustic noise);
+- momentum, paper 000 eq. 12 with the total stress sigma = -P I + s (eq. 14), Monaghan artificial
+  viscosity (eqs. 16–18; mixed pairs take the mean alpha and beta of the two materials), Morris et al.
+  (1997) laminar viscosity (paper 004 eq. 32), the Monaghan/Gray artificial stress between solids and the
+  fracture repulsion of paper 000 eq. 19 between failed and intact solid particles;
+- delta-SPH density diffusion (Molteni & Colagrossi 2009) with the hydrostatic correction of Fourtakas
+  et al. (2019), between particles of the same fluid;
+- the velocity gradient of solids, turned into the Jaumann stress rate (paper 000 eq. 15).
+Wall particles carry an extrapolated pressure (engine.boundaries.walls); a wall neighbour j of particle
+i takes i's material and the density that pressure gives in i's EOS.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine._jit import inline, parallel_kernel, prange
+from engine.particles import materials as M
+from engine.particles.fields import (ACC, DENERGY, DRHO, DSDEV, DSTRAIN, DYNAMIC, FAILED, GPLANE, KIND, MASS,
+                                     MAT, POS, PRES, RHO, SDEV, VBC, VEL, WALL, WALLCOND, XSPH, FREE_SLIP)
+from engine.physics import eos
+from engine.physics.elasticity import full_tensor, jaumann_rate
+from engine.sph.kernels import kernel_dwdr, kernel_value
+from engine.sph.neighbours import neighbour_rows
+
+BLOCK = 64  # particles per parallel work item (scratch arrays are per block)
+
+
+@inline
+def density_in_eos(p, row):
+    """The density a pressure p gives in a material's EOS [kg/m^3]."""
+    if row[M.EOS] == eos.TAIT:
+        return eos.tait_density(p, row[M.RHO0], row[M.STIFF], row[M.GAMMA])
+    return eos.hooke_density(p, row[M.RHO0], row[M.STIFF])
+
+
+@inline
+def _stress_over_rho2(real, j, p, rho, solid, out):
+    """sigma_j / rho_j^2 as a 3x3 (sigma = -P I + s)."""
+    inv = 1.0 / (rho * rho)
+    for a in range(3):
+        for b in range(3):
+            out[a, b] = 0.0
+    if solid:
+        full_tensor(real[SDEV:SDEV + 6, j], out)
+        for a in range(3):
+            for b in range(3):
+                out[a, b] *= inv
+    for a in range(3):
+        out[a, a] -= p * inv
+
+
+@parallel_kernel
+def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
+    """Rates of every dynamic, non-ghost particle in [0, n); returns the number of pair interactions."""
+    n_blocks = (n + BLOCK - 1) // BLOCK
+    pairs = 0
+    for blk in prange(n_blocks):
+        ranges = np.empty((2, 25), dtype=np.int64)
+        sig_i = np.empty((3, 3))
+        sig_j = np.empty((3, 3))
+        grad_v = np.empty((3, 3))
+        s_full = np.empty((3, 3))
+        ds = np.empty(6)
+        block_pairs = 0
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+                continue
+            block_pairs += _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j,
+                                     grad_v, s_full, ds)
+        pairs += block_pairs
+    return pairs
+
+
+@inline
+def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j, grad_v, s_full, ds):
+    h = prm.h
+    eta2 = 0.01 * h * h
+    row_i = table[ints[MAT, i]]
+    solid_i = row_i[M.IS_SOLID] > 0.0
+    failed_i = ints[FAILED, i] != 0
+    xi, yi, zi = real[POS, i], real[POS + 1, i], real[POS + 2, i]
+    vxi, vyi, vzi = real[VEL, i], real[VEL + 1, i], real[VEL + 2, i]
+    rho_i, p_i = real[RHO, i], real[PRES, i]
+    _stress_over_rho2(real, i, p_i, rho_i, solid_i, sig_i)
+    ax, ay, az = 0.0, 0.0, -prm.gravity
+    drho = 0.0
+    div_term = 0.0
+    de = 0.0
+    sx, sy, sz = 0.0, 0.0, 0.0
+    grad_v[:, :] = 0.0
+    n_pairs = 0
+    n_ranges = neighbour_rows(xi, yi, zi, grid, prm.support, ranges)
+    for rr in range(n_ranges):
+        for j in range(ranges[0, rr], ranges[1, rr]):
+            dx, dy, dz = xi - real[POS, j], yi - real[POS + 1, j], zi - real[POS + 2, j]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= prm.support * prm.support or j == i:
+                continue
+            n_pairs += 1
+            r = math.sqrt(r2)
+            f = kernel_dwdr(r / h, prm.kernel, prm.sigma, h) / r  # grad_i W = f * (r_i - r_j)
+            gx, gy, gz = f * dx, f * dy, f * dz
+            wall_j = ints[KIND, j] == WALL
+            row_j = row_i if wall_j else table[ints[MAT, j]]
+            solid_j = (not wall_j) and row_j[M.IS_SOLID] > 0.0
+            p_j = real[PRES, j]
+            if wall_j:
+                rho_j = density_in_eos(p_j, row_i)
+                m_j = rho_j * prm.particle_volume
+            else:
+                rho_j, m_j = real[RHO, j], real[MASS, j]
+            vol_j = m_j / rho_j
+            vx, vy, vz = vxi - real[VEL, j], vyi - real[VEL + 1, j], vzi - real[VEL + 2, j]
+            vdotg = vx * gx + vy * gy + vz * gz
+            div_term += m_j * vdotg  # paper 000 eq. 11
+            # artificial viscosity, paper 000 eqs. 16-18
+            vr = vx * dx + vy * dy + vz * dz
+            pi_ij = 0.0
+            if vr < 0.0:
+                lam = h * vr / (r2 + eta2)
+                alpha = 0.5 * (row_i[M.ALPHA] + row_j[M.ALPHA])
+                beta = 0.5 * (row_i[M.BETA] + row_j[M.BETA])
+                c_bar = 0.5 * (row_i[M.SOUND] + row_j[M.SOUND])
+                pi_ij = (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
+            # momentum, paper 000 eq. 12 with sigma = -P I + s
+            _stress_over_rho2(real, j, p_j, rho_j, solid_j, sig_j)
+            cxx = sig_i[0, 0] + sig_j[0, 0] - pi_ij
+            cyy = sig_i[1, 1] + sig_j[1, 1] - pi_ij
+            czz = sig_i[2, 2] + sig_j[2, 2] - pi_ij
+            cxy = sig_i[0, 1] + sig_j[0, 1]
+            cxz = sig_i[0, 2] + sig_j[0, 2]
+            cyz = sig_i[1, 2] + sig_j[1, 2]
+            if solid_i and solid_j and prm.w_spacing > 0.0:
+                fn = (kernel_value(r / h, prm.kernel, prm.sigma) / prm.w_spacing) ** 4
+                cxx += fn * (art_stress[0, i] + art_stress[0, j])
+                cyy += fn * (art_stress[1, i] + art_stress[1, j])
+                czz += fn * (art_stress[2, i] + art_stress[2, j])
+                cxy += fn * (art_stress[3, i] + art_stress[3, j])
+                cxz += fn * (art_stress[4, i] + art_stress[4, j])
+                cyz += fn * (art_stress[5, i] + art_stress[5, j])
+            ax += m_j * (cxx * gx + cxy * gy + cxz * gz)
+            ay += m_j * (cxy * gx + cyy * gy + cyz * gz)
+            az += m_j * (cxz * gx + cyz * gy + czz * gz)
+            de += 0.5 * m_j * (p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij) * vdotg
+            fluid_pair = not solid_i and not solid_j
+            no_slip_j = not (wall_j and ints[WALLCOND, j] == FREE_SLIP)
+            if fluid_pair and no_slip_j and row_i[M.VISC] > 0.0:  # Morris et al. 1997, paper 004 eq. 32
+                if wall_j:
+                    vx, vy, vz = vxi - real[VBC, j], vyi - real[VBC + 1, j], vzi - real[VBC + 2, j]
+                visc = m_j * (row_i[M.VISC] + row_j[M.VISC]) / (rho_i * rho_j) * f * r2 / (r2 + eta2)
+                ax += visc * vx
+                ay += visc * vy
+                az += visc * vz
+            if fluid_pair and not wall_j and ints[MAT, j] == ints[MAT, i]:
+                if prm.density_diffusion > 0.0:  # delta-SPH with the hydrostatic correction
+                    dp_h = row_i[M.RHO0] * prm.gravity * (zi - real[POS + 2, j])
+                    rho_h = density_in_eos(dp_h, row_i) - row_i[M.RHO0]
+                    drho += (prm.density_diffusion * h * row_i[M.SOUND] * 2.0 * (rho_j - rho_i - rho_h)
+                             * (-f) * r2 / (r2 + eta2) * vol_j)
+                if prm.xsph_epsilon > 0.0:
+                    w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
+                    sx -= w * vx
+                    sy -= w * vy
+                    sz -= w * vz
+            if solid_i and (solid_j or wall_j):
+                for a in range(3):  # grad_v[a, b] = sum V_j (v_j - v_i)_a dW/dx_b
+                    va = -(vx if a == 0 else (vy if a == 1 else vz))
+                    grad_v[a, 0] += vol_j * va * gx
+                    grad_v[a, 1] += vol_j * va * gy
+                    grad_v[a, 2] += vol_j * va * gz
+                if solid_j and prm.repulsion_strength > 0.0 and r < prm.repulsion_range:
+                    if failed_i != (ints[FAILED, j] != 0):  # paper 000 eq. 19, q1 = 4, q2 = 2
+                        ratio2 = (prm.repulsion_range / r) ** 2
+                        push = prm.repulsion_strength * (ratio2 * ratio2 - ratio2) / r2
+                        ax += push * dx
+                        ay += push * dy
+                        az += push * dz
+    real[ACC, i], real[ACC + 1, i], real[ACC + 2, i] = ax, ay, az
+    real[DRHO, i] = div_term + drho
+    real[XSPH, i] = prm.xsph_epsilon * sx
+    real[XSPH + 1, i] = prm.xsph_epsilon * sy
+    real[XSPH + 2, i] = prm.xsph_epsilon * sz
+    if solid_i:
+        full_tensor(real[SDEV:SDEV + 6, i], s_full)
+        real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[M.SHEAR], ds)
+        for k in range(6):
+            real[DSDEV + k, i] = ds[k] if not failed_i else 0.0
+    real[DENERGY, i] = de
+    return n_pairs

@@ -1,0 +1,78 @@
+"""Entry point of a job's child process (`python -m jobs.child JOB_ID`): read the task from stdin, run the
+scenario with the engine, report progress and the result as JSON lines on stdout.
+
+It dies with its parent: the kernel sends SIGKILL when the supervisor's thread that started it ends
+(Linux prctl PR_SET_PDEATHSIG), and a watchdog covers other systems. SIGTERM asks the run to stop.
+"""
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import signal
+import sys
+import threading
+import time
+import traceback
+from pathlib import Path
+
+from jobs.executor import Outcome, Progress
+from jobs.local import PARENT_PID_ENV, progress_message, result_message
+
+_PR_SET_PDEATHSIG = 1
+_REPORT_EVERY_S = 0.2  # progress lines at most this often [s]
+
+
+def _die_with_parent() -> None:
+    parent = int(os.environ.get(PARENT_PID_ENV, os.getppid()))
+    if sys.platform.startswith("linux"):
+        ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent:  # the parent died before prctl took effect
+        os._exit(1)
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="parent-watchdog", daemon=True).start()
+
+
+def main() -> int:
+    """Run the task; exit 0 once a result line was written (the supervisor reads the outcome from it)."""
+    _die_with_parent()
+    channel = os.fdopen(os.dup(1), "w", buffering=1)
+    os.dup2(2, 1)  # anything the engine prints goes to the log, not the message channel
+    task = json.loads(sys.stdin.read())
+    stop = threading.Event()
+    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    last = 0.0
+
+    def report(p) -> None:
+        nonlocal last
+        now = time.monotonic()
+        if now - last >= _REPORT_EVERY_S or p.fraction >= 1.0:
+            last = now
+            channel.write(progress_message(Progress(p.fraction, p.time, p.step, p.wall_s)) + "\n")
+
+    try:
+        from engine.errors import SimulationError
+        from engine.runner import run_scenario
+        from engine.spec import parse_spec
+
+        try:
+            result = run_scenario(parse_spec(task["spec"]), Path(task["out_dir"]), progress=report,
+                                  should_stop=stop.is_set, resume=task["resume"], render=task["render"])
+            outcome = Outcome(result.status, result.reason)
+        except SimulationError as err:
+            outcome = Outcome("unstable", str(err))
+    except Exception as err:  # an engine error: reported, not retried
+        traceback.print_exc()
+        outcome = Outcome("error", f"{type(err).__name__}: {err}")
+    channel.write(result_message(outcome) + "\n")
+    channel.flush()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

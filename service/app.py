@@ -1,0 +1,59 @@
+"""The app factory: wires settings, queue, store, routes, problem handlers, limits, CORS and the web page,
+and (for `jetsph serve`) runs the worker supervisor for the app's lifetime."""
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+
+from fastapi import APIRouter, Depends, FastAPI
+from fastapi.middleware.cors import CORSMiddleware
+from fastapi.staticfiles import StaticFiles
+from starlette.concurrency import run_in_threadpool
+
+from jobs.config import package_version
+from jobs.queue import JobQueue
+from jobs.store import JobStore
+from jobs.supervisor import Supervisor
+from service import openapi, problems
+from service.config import Settings
+from service.deps import require_api_key
+from service.limits import BodyLimit
+from service.routes import catalogue, events, health, jobs, results
+
+DESCRIPTION = ("Submit water-jet rock-breaking scenarios, follow their progress and fetch metrics, images "
+               "and HDF5 results. Jobs run in worker processes; this API only validates, queues and reads.")
+
+
+def create_app(settings: Settings | None = None, *, run_workers: bool = False) -> FastAPI:
+    """The FastAPI app over `settings` (from the environment when None); with `run_workers`, a worker
+    supervisor with `settings.workers` slots runs in this process while the app is up."""
+    settings = settings or Settings()
+    queue, store = JobQueue(settings.db_path), JobStore(settings.jobs_dir)
+
+    @asynccontextmanager
+    async def lifespan(app: FastAPI) -> AsyncIterator[None]:
+        supervisor = Supervisor.from_settings(settings) if run_workers and settings.workers > 0 else None
+        if supervisor is not None:
+            supervisor.start()
+        try:
+            yield
+        finally:
+            if supervisor is not None:
+                await run_in_threadpool(supervisor.stop)
+
+    app = FastAPI(title="jetsph", version=package_version("jetsph"), description=DESCRIPTION, lifespan=lifespan)
+    app.state.settings, app.state.queue, app.state.store = settings, queue, store
+    problems.install(app)
+    openapi.install(app)
+    v1 = APIRouter(prefix="/v1", dependencies=[Depends(require_api_key)])
+    for module in (jobs, events, results, catalogue):
+        v1.include_router(module.router)
+    app.include_router(v1)
+    app.include_router(health.router)
+    app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    if settings.cors_origins:
+        app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
+                           allow_headers=["*"], expose_headers=["Location"])
+    if settings.web_dir.is_dir():
+        app.mount("/", StaticFiles(directory=settings.web_dir, html=True), name="web")
+    return app

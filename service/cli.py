@@ -1,0 +1,37 @@
+"""`jetsph serve`: the REST API with an in-process worker supervisor, under uvicorn."""
+from __future__ import annotations
+
+import argparse
+import logging
+import sys
+from pathlib import Path
+
+import uvicorn
+
+from service.app import create_app
+from service.config import Settings
+
+
+def parser() -> argparse.ArgumentParser:
+    """The `jetsph serve` flags (each overrides its JETSPH_* environment variable)."""
+    p = argparse.ArgumentParser(prog="jetsph serve", description="Serve the jetsph REST API and run its jobs.")
+    p.add_argument("--host", help="interface to listen on (JETSPH_HOST, default 127.0.0.1)")
+    p.add_argument("--port", type=int, help="TCP port (JETSPH_PORT, default 8000)")
+    p.add_argument("--data-dir", type=Path, help="job database and folders (JETSPH_DATA_DIR)")
+    p.add_argument("--workers", type=int, help="jobs run at once in this process's workers; 0 for none, "
+                                               "e.g. with a separate `jetsph worker` (JETSPH_WORKERS)")
+    return p
+
+
+def main(argv: list[str]) -> int:
+    """Entry point of `jetsph serve`; returns the exit code."""
+    args = parser().parse_args(argv)
+    settings = Settings(**{k: v for k, v in vars(args).items() if v is not None})
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    uvicorn.run(create_app(settings, run_workers=True), host=settings.host, port=settings.port,
+                log_level="info", timeout_graceful_shutdown=5)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
