@@ -28,6 +28,7 @@ def _source_hash() -> str:
 def _configure_cache() -> None:
     base = os.environ.get("JETSPH_NUMBA_CACHE_ROOT") or os.environ.get("NUMBA_CACHE_DIR")
     base = Path(base) if base else Path.home() / ".cache" / "jetsph" / "numba"
+    os.environ["JETSPH_NUMBA_CACHE_ROOT"] = str(base)  # child processes then key the same root
     os.environ["NUMBA_CACHE_DIR"] = str(base / _source_hash())
 
 

@@ -3,10 +3,13 @@ scenario with the engine, report progress and the result as JSON lines on stdout
 
 It dies with its parent: the kernel sends SIGKILL when the supervisor's thread that started it ends
 (Linux prctl PR_SET_PDEATHSIG), and a watchdog covers other systems. SIGTERM asks the run to stop.
+It holds an exclusive lock on the job folder while it runs, so an attempt started after a stalled
+worker lost its lease waits for the stale attempt to end instead of writing the same files at once.
 """
 from __future__ import annotations
 
 import ctypes
+import fcntl
 import json
 import os
 import signal
@@ -15,12 +18,14 @@ import threading
 import time
 import traceback
 from pathlib import Path
+from typing import Any
 
 from jobs.executor import Outcome, Progress
 from jobs.local import PARENT_PID_ENV, progress_message, result_message
 
 _PR_SET_PDEATHSIG = 1
 _REPORT_EVERY_S = 0.2  # progress lines at most this often [s]
+LOCK = ".attempt.lock"
 
 
 def _die_with_parent() -> None:
@@ -38,17 +43,28 @@ def _die_with_parent() -> None:
     threading.Thread(target=watch, name="parent-watchdog", daemon=True).start()
 
 
+def _lock_folder(out_dir: Path) -> None:
+    """Take the job folder's lock for the life of this process (waiting while an older attempt holds it)."""
+    fd = os.open(out_dir / LOCK, os.O_CREAT | os.O_RDWR, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        print("waiting for an earlier attempt to release the job folder", file=sys.stderr, flush=True)
+        fcntl.flock(fd, fcntl.LOCK_EX)
+
+
 def main() -> int:
     """Run the task; exit 0 once a result line was written (the supervisor reads the outcome from it)."""
     _die_with_parent()
     channel = os.fdopen(os.dup(1), "w", buffering=1)
     os.dup2(2, 1)  # anything the engine prints goes to the log, not the message channel
     task = json.loads(sys.stdin.read())
+    _lock_folder(Path(task["out_dir"]))
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     last = 0.0
 
-    def report(p) -> None:
+    def report(p: Any) -> None:  # an engine.runner.Progress
         nonlocal last
         now = time.monotonic()
         if now - last >= _REPORT_EVERY_S or p.fraction >= 1.0:
@@ -66,7 +82,7 @@ def main() -> int:
             outcome = Outcome(result.status, result.reason)
         except SimulationError as err:
             outcome = Outcome("unstable", str(err))
-    except Exception as err:  # an engine error: reported, not retried
+    except Exception as err:  # noqa: BLE001 - any engine error is reported (and not retried)
         traceback.print_exc()
         outcome = Outcome("error", f"{type(err).__name__}: {err}")
     channel.write(result_message(outcome) + "\n")

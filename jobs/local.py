@@ -35,7 +35,7 @@ class LocalExecutor(Executor):
         env[PARENT_PID_ENV] = str(os.getpid())
         return env
 
-    def start(self, task: Task) -> "ChildExecution":
+    def start(self, task: Task) -> ChildExecution:
         Path(self.numba_cache_dir).mkdir(parents=True, exist_ok=True)
         payload = {"spec": task.spec, "out_dir": str(task.out_dir), "resume": task.resume, "render": task.render}
         with open(task.out_dir / "log.txt", "ab") as log:

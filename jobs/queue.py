@@ -11,9 +11,10 @@ import json
 import secrets
 import sqlite3
 import time
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 from jobs.models import ACTIVE, TERMINAL, Job, JobState, Lease, sources
 

@@ -27,6 +27,11 @@ _JOB_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
 _IMAGE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,127}\.png$")
 
 
+def is_image_name(name: str) -> bool:
+    """True for a plain `*.png` file name (no path, not hidden)."""
+    return bool(_IMAGE_NAME.match(name))
+
+
 def write_atomic(path: Path, data: bytes) -> None:
     """Write `data` to a temporary file beside `path`, fsync it, then rename it over `path`:
     a reader sees the old file or the whole new one, never a part."""
@@ -86,7 +91,7 @@ class JobStore:
 
     def image(self, job_id: str, name: str) -> Path | None:
         """Path of images/<name> (a plain *.png name) if it exists, else None."""
-        if not _IMAGE_NAME.match(name):
+        if not is_image_name(name):
             return None
         images = self.folder(job_id) / IMAGES
         return self._inside(images, images / name)

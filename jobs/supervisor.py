@@ -39,7 +39,7 @@ class Supervisor:
         self._lock = threading.Lock()
 
     @classmethod
-    def from_settings(cls, settings: WorkerSettings) -> "Supervisor":
+    def from_settings(cls, settings: WorkerSettings) -> Supervisor:
         """A supervisor over the settings' data dir with the local child-process executor."""
         return cls(JobQueue(settings.db_path), JobStore(settings.jobs_dir),
                    LocalExecutor(settings.numba_cache_dir), settings)
@@ -156,21 +156,24 @@ class Supervisor:
         self.store.log(job.id, f"attempt {lease.attempt} ended: {outcome.status}"
                                f"{': ' + outcome.reason if outcome.reason else ''}")
         if outcome.status == "done":
-            self.queue.finish(lease, JobState.SUCCEEDED)
+            kept = self.queue.finish(lease, JobState.SUCCEEDED)
         elif outcome.status == "unstable":
-            self.queue.finish(lease, JobState.FAILED, f"unstable: {outcome.reason}")
+            kept = self.queue.finish(lease, JobState.FAILED, f"unstable: {outcome.reason}")
         elif outcome.status == "error":
-            self.queue.finish(lease, JobState.FAILED, outcome.reason)
+            kept = self.queue.finish(lease, JobState.FAILED, outcome.reason)
         elif ending.cancelled or self._cancel_requested(lease):
-            self.queue.finish(lease, JobState.CANCELLED)
+            kept = self.queue.finish(lease, JobState.CANCELLED)
         elif self._stopping.is_set():
-            self.queue.release(lease, "handed back at worker shutdown", count_attempt=False)
+            kept = self.queue.release(lease, "handed back at worker shutdown", count_attempt=False)
         elif lease.attempt < job.max_attempts:
-            self.queue.release(lease, f"attempt {lease.attempt}: {outcome.reason}; retrying from checkpoint",
-                               count_attempt=True)
+            kept = self.queue.release(lease, f"attempt {lease.attempt}: {outcome.reason}; retrying from checkpoint",
+                                      count_attempt=True)
         else:
-            self.queue.finish(lease, JobState.FAILED,
-                              f"{outcome.reason} on attempt {lease.attempt} of {job.max_attempts}; giving up")
+            kept = self.queue.finish(lease, JobState.FAILED,
+                                     f"{outcome.reason} on attempt {lease.attempt} of {job.max_attempts}; giving up")
+        if not kept:
+            log.warning("job %s: attempt %d ended (%s) after its lease was lost or its state changed; left as is",
+                        job.id, lease.attempt, outcome.status)
 
     def _cancel_requested(self, lease: Lease) -> bool:
         """True when a cancel arrived after the last heartbeat."""

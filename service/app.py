@@ -7,7 +7,6 @@ from contextlib import asynccontextmanager
 
 from fastapi import APIRouter, Depends, FastAPI
 from fastapi.middleware.cors import CORSMiddleware
-from fastapi.staticfiles import StaticFiles
 from starlette.concurrency import run_in_threadpool
 
 from jobs.config import package_version
@@ -19,6 +18,7 @@ from service.config import Settings
 from service.deps import require_api_key
 from service.limits import BodyLimit
 from service.routes import catalogue, events, health, jobs, results
+from service.web import WebMount
 
 DESCRIPTION = ("Submit water-jet rock-breaking scenarios, follow their progress and fetch metrics, images "
                "and HDF5 results. Jobs run in worker processes; this API only validates, queues and reads.")
@@ -45,7 +45,7 @@ def create_app(settings: Settings | None = None, *, run_workers: bool = False) -
     app.state.settings, app.state.queue, app.state.store = settings, queue, store
     problems.install(app)
     openapi.install(app)
-    v1 = APIRouter(prefix="/v1", dependencies=[Depends(require_api_key)])
+    v1 = APIRouter(prefix="/v1", dependencies=[Depends(require_api_key)] if settings.api_key else [])
     for module in (jobs, events, results, catalogue):
         v1.include_router(module.router)
     app.include_router(v1)
@@ -53,7 +53,7 @@ def create_app(settings: Settings | None = None, *, run_workers: bool = False) -
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
     if settings.cors_origins:
         app.add_middleware(CORSMiddleware, allow_origins=settings.cors_origins, allow_methods=["*"],
-                           allow_headers=["*"], expose_headers=["Location"])
+                           allow_headers=["*"], expose_headers=["Location", "Idempotent-Replayed"])
     if settings.web_dir.is_dir():
-        app.mount("/", StaticFiles(directory=settings.web_dir, html=True), name="web")
+        app.router.routes.append(WebMount(settings.web_dir))
     return app

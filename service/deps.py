@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import hmac
+from typing import Annotated
 
 from fastapi import Depends, Request, Security
 from fastapi.security import APIKeyHeader, HTTPAuthorizationCredentials, HTTPBearer
@@ -31,21 +32,25 @@ def store(request: Request) -> JobStore:
     return request.app.state.store
 
 
-def require_api_key(request: Request, key: str | None = Security(_api_key_header),
-                    bearer: HTTPAuthorizationCredentials | None = Security(_bearer)) -> None:
-    """401 unless the API key (when one is configured) comes as X-API-Key or a bearer token."""
+def require_api_key(request: Request, key: Annotated[str | None, Security(_api_key_header)] = None,
+                    bearer: Annotated[HTTPAuthorizationCredentials | None, Security(_bearer)] = None) -> None:
+    """401 unless the configured API key comes as X-API-Key or a bearer token (used only when one is set)."""
     expected = settings(request).api_key
-    if expected is None:
-        return
     given = key if key is not None else (bearer.credentials if bearer is not None else None)
     if given is None or not hmac.compare_digest(given.encode(), expected.get_secret_value().encode()):
         raise ProblemError(401, "a valid API key is required (X-API-Key header or Authorization: Bearer)",
                            headers={"WWW-Authenticate": "Bearer"})
 
 
-def job(job_id: str, q: JobQueue = Depends(queue)) -> Job:
+def job(job_id: str, q: Annotated[JobQueue, Depends(queue)]) -> Job:
     """The job named in the path; 404 when there is none."""
     try:
         return q.get(job_id)
     except JobNotFound:
         raise ProblemError(404, f"no job {job_id!r}") from None
+
+
+SettingsDep = Annotated[Settings, Depends(settings)]
+QueueDep = Annotated[JobQueue, Depends(queue)]
+StoreDep = Annotated[JobStore, Depends(store)]
+JobDep = Annotated[Job, Depends(job)]

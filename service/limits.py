@@ -1,15 +1,19 @@
-"""Request body size cap as ASGI middleware: 413 (problem details) for a declared or streamed body over it."""
-from __future__ import annotations
+"""Request body size cap as ASGI middleware: 413 (problem details) for a declared or streamed body over it.
 
-import json
+The rest of a refused body is read and dropped (up to DRAIN_FACTOR times the cap) before answering, so
+the client, still uploading, gets the 413 instead of a reset connection."""
+from __future__ import annotations
 
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.problems import MEDIA_TYPE
+from service.schemas import Problem
+
+DRAIN_FACTOR = 16
 
 
 class _TooLarge(Exception):
-    pass
+    """Raised from `receive` once the body passes the cap; args[0]: whether more body follows."""
 
 
 class BodyLimit:
@@ -24,7 +28,7 @@ class BodyLimit:
             return
         length = dict(scope["headers"]).get(b"content-length")
         if length is not None and length.isdigit() and int(length) > self.max_bytes:
-            await self._reject(scope, send)
+            await self._reject(scope, receive, send)
             return
         seen = 0
         started = False
@@ -35,7 +39,7 @@ class BodyLimit:
             if message["type"] == "http.request":
                 seen += len(message.get("body", b""))
                 if seen > self.max_bytes:
-                    raise _TooLarge
+                    raise _TooLarge(message.get("more_body", False))
             return message
 
         async def tracking_send(message: Message) -> None:
@@ -45,16 +49,20 @@ class BodyLimit:
 
         try:
             await self.app(scope, counting_receive, tracking_send)
-        except _TooLarge:
+        except _TooLarge as exc:
             if started:
                 raise
-            await self._reject(scope, send)
+            await self._reject(scope, receive, send, more_body=exc.args[0])
 
-    async def _reject(self, scope: Scope, send: Send) -> None:
-        body = json.dumps({"type": "about:blank", "title": "Content Too Large", "status": 413,
-                           "detail": f"the request body exceeds {self.max_bytes} bytes (JETSPH_MAX_BODY_BYTES)",
-                           "instance": scope.get("path", "")}).encode()
+    async def _reject(self, scope: Scope, receive: Receive, send: Send, *, more_body: bool = True) -> None:
+        dropped = 0
+        while more_body and dropped <= DRAIN_FACTOR * self.max_bytes:
+            message = await receive()
+            dropped += len(message.get("body", b""))
+            more_body = message["type"] == "http.request" and message.get("more_body", False)
+        body = Problem(title="Content Too Large", status=413, instance=scope.get("path", ""),
+                       detail=f"the request body exceeds {self.max_bytes} bytes (JETSPH_MAX_BODY_BYTES)"
+                       ).model_dump_json(exclude_none=True).encode()
         await send({"type": "http.response.start", "status": 413,
-                    "headers": [(b"content-type", MEDIA_TYPE.encode()), (b"content-length", str(len(body)).encode()),
-                                (b"connection", b"close")]})
+                    "headers": [(b"content-type", MEDIA_TYPE.encode()), (b"content-length", str(len(body)).encode())]})
         await send({"type": "http.response.body", "body": body})

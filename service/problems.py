@@ -3,6 +3,7 @@ errors (with each bad field) and unexpected exceptions (500, logged)."""
 from __future__ import annotations
 
 import logging
+import re
 from http import HTTPStatus
 
 from fastapi import FastAPI, Request
@@ -13,6 +14,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from service.schemas import FieldError, Problem
 
 MEDIA_TYPE = "application/problem+json"
+_METHODS = {"GET", "PUT", "POST", "DELETE", "OPTIONS", "HEAD", "PATCH", "TRACE"}
 log = logging.getLogger("jetsph.service")
 
 
@@ -34,6 +36,16 @@ def problem_response(request: Request, status: int, detail: str | None = None, *
                         media_type=MEDIA_TYPE)
 
 
+def _allowed(request: Request) -> str:
+    """Every method the published API allows on the request's path (Starlette names only one route's)."""
+    methods: set[str] = set()
+    for template, operations in request.app.openapi()["paths"].items():
+        pattern = "[^/]+".join(re.escape(part) for part in re.split(r"\{[^}]+\}", template))
+        if re.fullmatch(pattern, request.url.path):
+            methods |= {m.upper() for m in operations if m.upper() in _METHODS}
+    return ", ".join(sorted(methods))
+
+
 def _field(loc: tuple) -> str:
     return ".".join(str(p) for p in loc) or "(root)"
 
@@ -48,7 +60,10 @@ def install(app: FastAPI) -> None:
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         detail = None if exc.detail == HTTPStatus(exc.status_code).phrase else str(exc.detail)
-        return problem_response(request, exc.status_code, detail, headers=getattr(exc, "headers", None))
+        headers = dict(getattr(exc, "headers", None) or {})
+        if exc.status_code == 405:
+            headers["Allow"] = _allowed(request)
+        return problem_response(request, exc.status_code, detail, headers=headers or None)
 
     @app.exception_handler(RequestValidationError)
     async def _invalid(request: Request, exc: RequestValidationError) -> JSONResponse:

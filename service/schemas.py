@@ -1,7 +1,7 @@
 """Response models of the REST API (the request body is the engine's scenario spec)."""
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Any
 
 from pydantic import BaseModel, Field
@@ -73,12 +73,12 @@ class JobSummary(BaseModel):
     links: JobLinks
 
     @classmethod
-    def of(cls, job: Job, **extra: Any) -> "JobSummary":
+    def of(cls, job: Job, **extra: Any) -> JobSummary:
         """The API view of a queue record."""
         def at(t: float | None) -> datetime | None:
-            return None if t is None else datetime.fromtimestamp(t, timezone.utc)
+            return None if t is None else datetime.fromtimestamp(t, UTC)
 
-        end = job.finished_at if job.finished_at is not None else datetime.now(timezone.utc).timestamp()
+        end = job.finished_at if job.finished_at is not None else datetime.now(UTC).timestamp()
         base = f"/v1/jobs/{job.id}"
         return cls(
             id=job.id, state=job.state, scenario=job.scenario, title=job.title, attempts=job.attempts,
@@ -100,7 +100,7 @@ class JobDetail(JobSummary):
     spec: dict[str, Any] = Field(description="The resolved scenario spec (defaults filled in).")
 
     @classmethod
-    def of(cls, job: Job, **extra: Any) -> "JobDetail":
+    def of(cls, job: Job, **extra: Any) -> JobDetail:
         return super().of(job, spec=job.spec, **extra)
 
 

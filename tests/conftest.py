@@ -5,8 +5,9 @@ import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import pytest
 
@@ -14,6 +15,8 @@ from engine.spec import apply_overrides, read_spec_file
 from engine.spec.examples import example_path
 
 ROOT = Path(__file__).resolve().parent.parent
+JOB_TIMEOUT = 300.0  # [s] longest wait for a tiny job: a run of seconds, or a recompile of the engine
+# (1-2 min on 2 cores) when its sources changed after the warm-up
 _WARM = ("from pathlib import Path; import sys; from engine.spec import parse_spec, read_spec_file;"
          "from engine.spec.examples import example_path; from engine.runner import run_scenario;"
          "run_scenario(parse_spec(read_spec_file(example_path('tiny_tank_2d'))), Path(sys.argv[1]))")

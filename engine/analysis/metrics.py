@@ -30,7 +30,12 @@ def custom_metrics(spec, sim, rows: list[list[float]], columns: list[str], out_d
     return out
 
 
-METRICS: dict[str, Callable] = {"custom": custom_metrics}
+def _waterjet(spec, sim, rows, columns, out_dir: Path) -> dict:
+    from engine.analysis.crater import waterjet_metrics
+    return waterjet_metrics(spec, sim, rows, columns, out_dir)
+
+
+METRICS: dict[str, Callable] = {"custom": custom_metrics, "waterjet": _waterjet}
 
 
 def scenario_metrics(spec, sim, rows, columns, out_dir: Path) -> dict:

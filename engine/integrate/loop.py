@@ -5,11 +5,11 @@ rates (one force evaluation per step):
   1. predict v, rho, s to n+1 by Euler; strain, e += dt/2 * rates(n). Evaluating the rates with the
              half-step v and rho beside x(n+1) lags pressure behind compression by dt/2 and feeds
              energy into acoustic modes, so every variable is brought to the same time level.
-  2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet)
+  2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled
   3. neighbours: counting sort by cell (ghosts dropped), symmetry ghosts appended, sorted again
   4. pressure from density (EOS), artificial stress; wall pressure and velocity extrapolated
   5. rates(n+1): continuity, momentum, energy, stress rate
-  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1)
+  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); failure criteria
   7. dt for the next step from the CFL, force and viscous limits; stability flags
   8. diagnostics and probes sampled every `sample_interval` of simulated time
 """
@@ -21,10 +21,12 @@ import numpy as np
 
 from engine._jit import parallel_kernel, prange, serial
 from engine.analysis.diagnostics import interpolate_probes, reduce_totals
+from engine.boundaries.inflow import advance_inflow
 from engine.boundaries.symmetry import add_symmetry_ghosts
 from engine.boundaries.walls import extrapolate_walls_pairwise
 from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
 from engine.integrate.timestep import stable_dt
+from engine.physics.failure import apply_failure_pointwise
 from engine.sph.neighbours import sort_by_cell
 from engine.sph.rates import compute_rates_pairwise
 
@@ -48,11 +50,22 @@ class Buffers(NamedTuple):
 
 
 class Geometry(NamedTuple):
-    """Fixed geometry of the time loop: symmetry planes and probe points."""
+    """Fixed geometry of the time loop: symmetry planes, probe points and the nozzle inflow."""
 
     plane_axis: np.ndarray  # (n_planes,) int64 axis index 0..2
     plane_position: np.ndarray  # (n_planes,) [m]
     probes: np.ndarray  # (n_probes, 3) [m]
+    has_inflow: bool
+    inflow_exit: np.ndarray  # (3,) a point of the nozzle exit plane [m]
+    inflow_direction: np.ndarray  # (3,) unit jet direction
+    inflow_buffer_length: float  # buffer length along the jet [m]
+    inflow_stop_time: float  # no refill after this time [s]
+
+
+def no_inflow() -> dict:
+    """Geometry fields of a scenario without a nozzle."""
+    return {"has_inflow": False, "inflow_exit": np.zeros(3), "inflow_direction": np.array([0.0, 0.0, -1.0]),
+            "inflow_buffer_length": 0.0, "inflow_stop_time": 0.0}
 
 
 @parallel_kernel
@@ -125,6 +138,7 @@ def advance(bufs, grid, table, prm, geo, t_stop, max_steps, sample_interval, clo
             break
         dt = min(clock[DT], t_stop - clock[T])
         kick_drift_pointwise(cur_r, cur_i, n, dt)
+        n = advance_inflow(cur_r, cur_i, n, geo, dt, clock[T], bufs.flags)
         n, pairs, in_alt = _evaluate(cur_r, cur_i, alt_r, alt_i, n, bufs, grid, table, prm, geo)
         if in_alt:
             cur_r, alt_r = alt_r, cur_r
@@ -132,6 +146,7 @@ def advance(bufs, grid, table, prm, geo, t_stop, max_steps, sample_interval, clo
             swapped = not swapped
         kick_pointwise(cur_r, cur_i, n, dt)
         clock[T] += dt
+        apply_failure_pointwise(cur_r, cur_i, n, table, clock[T])
         counters[STEPS] += 1
         counters[PAIRS] += pairs
         new_dt, limit = stable_dt(cur_r, cur_i, n, table, prm, bufs.flags)

@@ -71,16 +71,19 @@ class Simulation:
         errors.raise_flags(self.state.buffers.flags)
 
     def advance_to(self, t_stop: float, should_stop: Callable[[], bool] | None = None,
-                   on_chunk: Callable[[], None] | None = None) -> bool:
-        """Advance to t_stop [s]; returns False when should_stop() asked to stop first.
+                   on_chunk: Callable[[], None] | None = None, max_steps: int | None = None) -> bool:
+        """Advance to t_stop [s] (or by max_steps); returns False when should_stop() asked to stop first.
 
         Raises SimulationError on an instability, with the state as it was at that step.
         """
-        while self.time < t_stop * (1.0 - 1e-12):
+        last_step = self.steps + max_steps if max_steps is not None else None
+        while self.time < t_stop * (1.0 - 1e-12) and (last_step is None or self.steps < last_step):
             if should_stop is not None and should_stop():
                 return False
             started, steps_before = wallclock.perf_counter(), self.steps
-            loop.advance(*self._args(), t_stop, self._steps_per_chunk, self.sample_interval, self.clock,
+            chunk = self._steps_per_chunk if last_step is None else min(self._steps_per_chunk,
+                                                                        last_step - self.steps)
+            loop.advance(*self._args(), t_stop, chunk, self.sample_interval, self.clock,
                          self.counters, self.diag)
             self._tune_chunk(wallclock.perf_counter() - started, self.steps - steps_before)
             errors.raise_flags(self.state.buffers.flags)

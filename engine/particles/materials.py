@@ -23,7 +23,9 @@ ALPHA = 7  # artificial viscosity alpha [-]
 BETA = 8  # artificial viscosity beta [-]
 ART_STRESS = 9  # Monaghan/Gray artificial stress epsilon [-]
 IS_SOLID = 10  # 1 for solids (deviatoric stress integrated), 0 for fluids
-N_COLUMNS = 11
+FAILURE = 11  # engine.physics.failure criterion code (NONE, CRITICAL_STRAIN, TRAVEL_DISTANCE, MAX_PRINCIPAL)
+FAILURE_THRESHOLD = 12  # critical strain [-], travel distance [m] or tensile strength [Pa]
+N_COLUMNS = 13
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,9 @@ def _row(material, reference_velocity: float) -> np.ndarray:
         row[SOUND] = math.sqrt((k + 4.0 * g / 3.0) / material.density)  # P-wave speed
         row[EOS], row[STIFF], row[SHEAR], row[IS_SOLID] = eos.HOOKE, k, g, 1.0
         row[ART_STRESS] = material.artificial_stress
+        from engine.physics.failure import CRITERIA  # local: failure.py imports this module
+        row[FAILURE] = CRITERIA[material.failure.criterion]
+        row[FAILURE_THRESHOLD] = material.failure.threshold
     else:
         raise TypeError(f"unsupported material {type(material).__name__}")
     return row

@@ -29,15 +29,18 @@ def jaumann_rate(s, grad_v, shear_modulus, out):
     """Deviatoric stress rate, paper 000 eq. 15 [Pa/s].
 
     s: (3, 3) deviatoric stress; grad_v[a, b] = dv_a/dx_b; writes 6 components into `out`, returns the
-    equivalent strain rate sqrt(2/3 eps:eps) [1/s].
+    (von Mises) equivalent strain rate sqrt(2/3 e:e) of the deviatoric strain rate e = eps - tr(eps)/3 I
+    [1/s]: distortion only, so uniform compression (the impact's pressure wave) accumulates no
+    equivalent strain (the plasticity convention; the failure criterion reads its time integral).
     """
     trace = grad_v[0, 0] + grad_v[1, 1] + grad_v[2, 2]
     norm2 = 0.0
     for k in range(6):
         a, b = VOIGT_A[k], VOIGT_B[k]
         eps = 0.5 * (grad_v[a, b] + grad_v[b, a])
-        norm2 += eps * eps * (1.0 if a == b else 2.0)
-        rate = 2.0 * shear_modulus * (eps - (trace / 3.0 if a == b else 0.0))
+        dev = eps - (trace / 3.0 if a == b else 0.0)
+        norm2 += dev * dev * (1.0 if a == b else 2.0)
+        rate = 2.0 * shear_modulus * dev
         for c in range(3):  # s^{ac} w^{bc} + s^{cb} w^{ac}, w = (L - L^T) / 2
             rate += s[a, c] * 0.5 * (grad_v[b, c] - grad_v[c, b]) + s[c, b] * 0.5 * (grad_v[a, c] - grad_v[c, a])
         out[k] = rate

@@ -73,4 +73,14 @@ def json_schema() -> dict:
 
 def format_validation_error(err: ValidationError) -> list[dict[str, str]]:
     """Each error as {field: dotted path, reason: message}."""
-    return [{"field": ".".join(str(p) for p in e["loc"]) or "(root)", "reason": e["msg"]} for e in err.errors()]
+    out = []
+    for e in err.errors():
+        loc = list(e["loc"])
+        if loc and loc[0] in SCENARIO_MODELS:  # the union's tag, not a field
+            loc = loc[1:]
+        reason = e["msg"]
+        if not loc and e["type"] == "union_tag_invalid":
+            loc = ["scenario"]
+            reason = f"unknown scenario {e['ctx']['tag']!r}; known: {', '.join(SCENARIO_MODELS)}"
+        out.append({"field": ".".join(str(p) for p in loc) or "(root)", "reason": reason})
+    return out

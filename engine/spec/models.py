@@ -44,6 +44,29 @@ class FluidMaterial(Frozen):
     av_beta: float = Field(0.0, ge=0, description="Monaghan artificial viscosity beta [-] (paper 000: 0).")
 
 
+class FailureSpec(Frozen):
+    """Failure criterion of a rock material (paper 000 §3.3; paper 003 §3.1), checked after every step.
+
+    A failed particle keeps its mass, loses its deviatoric stress and its tensile strength (pressure
+    clipped at 0) and is flagged; failure is irreversible.
+    """
+
+    criterion: Literal["none", "critical_strain", "travel_distance", "max_principal_stress"] = Field(
+        "none", description="'critical_strain': accumulated equivalent strain >= threshold [-]; "
+        "'travel_distance': distance from the initial position >= threshold [m]; 'max_principal_stress': "
+        "largest principal total stress (tension positive) >= threshold = tensile strength [Pa]; 'none'.")
+    threshold: float = Field(0.0, ge=0, description="Critical strain [-], critical travel distance [m] or "
+                             "tensile strength [Pa], by criterion; must be > 0 unless criterion is 'none'.")
+
+    @model_validator(mode="after")
+    def _check(self) -> "FailureSpec":
+        if self.criterion != "none" and self.threshold <= 0.0:
+            raise ValueError(f"threshold: must be > 0 for criterion {self.criterion!r}")
+        if self.criterion == "critical_strain" and self.threshold >= 1.0:
+            raise ValueError("threshold: a critical strain >= 1 (100 %) is not a rock failure strain")
+        return self
+
+
 class ElasticMaterial(Frozen):
     """Linear elastic solid: Hooke EOS (paper 000 eq. 13), Jaumann-rate deviatoric stress (eq. 15)."""
 
@@ -55,6 +78,7 @@ class ElasticMaterial(Frozen):
     av_beta: float = Field(2.5, ge=0, description="Artificial viscosity beta [-] (paper 000: 2.5 for rock).")
     artificial_stress: float = Field(0.3, ge=0, le=1, description="Monaghan/Gray tensile-instability "
                                      "correction factor epsilon [-] (0 switches it off).")
+    failure: FailureSpec = Field(default_factory=FailureSpec, description="Failure criterion and threshold.")
 
     @property
     def bulk_modulus(self) -> float:
@@ -220,3 +244,113 @@ class CustomSpec(ScenarioBase):
 
 SCENARIO_MODELS: dict[str, type[ScenarioBase]] = {"custom": CustomSpec}
 """Every scenario kind by its `scenario` tag; later scenarios register here."""
+
+
+class WaterjetSpec(ScenarioBase):
+    """A continuous waterjet from a nozzle onto a rock block (paper 000 §3.4, dry rock).
+
+    Geometry: rock surface at z = 0 (the block fills -rock_depth <= z <= 0), jet axis at x = 0 (and y = 0 in
+    3D), nozzle exit at z = standoff, jet along -z. The model is a half (2D, symmetry plane x = 0) or a
+    quarter (3D, planes x = 0 and y = 0): only x >= 0 (and y >= 0) is simulated; metrics are for the full
+    jet. Fixed wall particles hold the block's bottom and far sides.
+    """
+
+    scenario: Literal["waterjet"] = "waterjet"
+    particle_spacing: float = Field(1.0e-4, gt=0, description="Lattice spacing dx [m].")
+    end_time: float = Field(4.0e-5, gt=0, description="Simulated time to reach [s].")
+    output_interval: float = Field(5.0e-6, gt=0, description="Simulated time between snapshots [s].")
+    nozzle_diameter: float = Field(1.0e-3, gt=0, description="Nozzle (jet) diameter d [m] (paper 000: 1 mm).")
+    driving_pressure: float | None = Field(
+        30.0e6, gt=0, description="Pump pressure p [Pa] (paper 000: 30 MPa); the jet speed is "
+        "v = Cd sqrt(2 p / rho_water) (Bernoulli). Give this or jet_velocity, not both.")
+    jet_velocity: float | None = Field(None, gt=0, description="Jet speed v [m/s]; when given, "
+                                       "driving_pressure must be null.")
+    discharge_coefficient: float = Field(
+        1.0, gt=0, le=1, description="Velocity (discharge) coefficient Cd [-] of the Bernoulli conversion. "
+        "1.0 gives 244.9 m/s at 30 MPa, which paper 000 rounds to 250 m/s; real nozzles 0.9-0.98.")
+    standoff: float = Field(5.0e-3, gt=0, description="Nozzle exit to rock surface distance [m] (paper 000: 5 mm).")
+    jet_duration: float | None = Field(None, gt=0, description="Time the nozzle feeds water [s]; "
+                                       "None: the whole run.")
+    prefill_column: bool = Field(True, description="Start with the jet column already between the nozzle and "
+                                 "2 dx above the rock (saves standoff / v of run time); the nozzle feeds it "
+                                 "continuously either way.")
+    rock_width: float | None = Field(None, gt=0, description="Full width of the rock block across the jet [m] "
+                                     "(square in 3D); None: 8 nozzle diameters.")
+    rock_depth: float | None = Field(None, gt=0, description="Depth of the rock block below the surface [m]; "
+                                     "None: 5 nozzle diameters.")
+    rock: str = Field("kimachi_sandstone", description="Name of an elastic material preset (jetsph presets).")
+    rock_overrides: dict[str, float | str | dict] = Field(
+        default_factory=dict, description="Fields of the rock preset to override (SI, e.g. young_modulus).")
+    failure: FailureSpec | None = Field(None, description="Failure criterion of the rock; None: the preset's.")
+    water_sound_speed: float | None = Field(
+        None, gt=0, description="Artificial water sound speed c0 [m/s]; None: 10 x jet speed (weakly "
+        "compressible, Mach 0.1, density error ~1 %); physical water is 1480 m/s.")
+    repulsion_strength: float | None = Field(
+        None, ge=0, description="D of paper 000 eq. 19 [m^2/s^2], a force per unit mass times length; None: "
+        "the jet speed squared, Monaghan's (1994) rule for Lennard-Jones-type boundary forces (D of the order "
+        "of the square of the largest speed); 0 switches the repulsion off.")
+    repulsion_range: float | None = Field(
+        None, gt=0, description="r0 of paper 000 eq. 19 [m], the 'beginning distance' of two particles; "
+        "None: the initial particle spacing dx (q1 = 4, q2 = 2 fixed).")
+    wall_layers: int = Field(3, ge=1, le=6, description="Layers of fixed wall particles under and beside "
+                             "the rock [-] (3 covers the kernel support 2h at h = 1.3 dx).")
+
+    @property
+    def resolved_jet_velocity(self) -> float:
+        """Jet speed [m/s]: given, or Cd sqrt(2 p / rho_water) (Bernoulli), rho_water = 1000 kg/m^3."""
+        if self.jet_velocity is not None:
+            return self.jet_velocity
+        return self.discharge_coefficient * (2.0 * self.driving_pressure / 1000.0) ** 0.5
+
+    @property
+    def resolved_rock_width(self) -> float:
+        """Full block width [m]."""
+        return self.rock_width if self.rock_width is not None else 8.0 * self.nozzle_diameter
+
+    @property
+    def resolved_rock_depth(self) -> float:
+        """Block depth [m]."""
+        return self.rock_depth if self.rock_depth is not None else 5.0 * self.nozzle_diameter
+
+    @model_validator(mode="after")
+    def _check(self) -> "WaterjetSpec":
+        if (self.driving_pressure is None) == (self.jet_velocity is None):
+            raise ValueError("driving_pressure, jet_velocity: give exactly one (set the other to null)")
+        dx = self.particle_spacing
+        if self.nozzle_diameter < 4.0 * dx:
+            raise ValueError(f"nozzle_diameter: {self.nozzle_diameter} m is under 4 particle spacings "
+                             f"({4 * dx} m); refine particle_spacing")
+        if self.standoff < 3.0 * dx:
+            raise ValueError("standoff: must be at least 3 particle spacings")
+        if self.resolved_rock_width < 2.0 * self.nozzle_diameter:
+            raise ValueError("rock_width: must be at least 2 nozzle diameters")
+        if self.resolved_rock_depth < 6.0 * dx:
+            raise ValueError("rock_depth: must be at least 6 particle spacings")
+        v = self.resolved_jet_velocity
+        if v > 2000.0:
+            raise ValueError(f"jet speed {v:.0f} m/s: above 2000 m/s is outside this model (hypervelocity)")
+        if self.water_sound_speed is not None and self.water_sound_speed < 5.0 * v:
+            raise ValueError(f"water_sound_speed: {self.water_sound_speed} m/s is under 5 x the jet speed "
+                             f"{v:.1f} m/s; the weakly compressible model needs Mach <= 0.2")
+        if self.output_interval > self.end_time:
+            raise ValueError("output_interval: must not exceed end_time")
+        for k, p in enumerate(self.probes):
+            self.vector(p.position, f"probes.{k}.position")
+        from engine.spec.presets import PRESETS, preset  # presets import this module
+        if self.rock not in PRESETS or not isinstance(PRESETS[self.rock]["material"], ElasticMaterial):
+            raise ValueError(f"rock: {self.rock!r} is not an elastic preset; known: "
+                             f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
+        try:
+            preset(self.rock, **self.rock_overrides)
+        except Exception as exc:  # noqa: BLE001 - reported with the field named
+            raise ValueError(f"rock_overrides: {exc}") from None
+        return self
+
+    def rock_material(self) -> ElasticMaterial:
+        """The rock preset with overrides and the failure spec applied."""
+        from engine.spec.presets import preset
+        extra = {"failure": self.failure.model_dump()} if self.failure is not None else {}
+        return preset(self.rock, **{**self.rock_overrides, **extra})
+
+
+SCENARIO_MODELS["waterjet"] = WaterjetSpec

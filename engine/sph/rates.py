@@ -40,22 +40,6 @@ def density_in_eos(p, row):
     return eos.hooke_density(p, row[M.RHO0], row[M.STIFF])
 
 
-@inline
-def _stress_over_rho2(real, j, p, rho, solid, out):
-    """sigma_j / rho_j^2 as a 3x3 (sigma = -P I + s)."""
-    inv = 1.0 / (rho * rho)
-    for a in range(3):
-        for b in range(3):
-            out[a, b] = 0.0
-    if solid:
-        full_tensor(real[SDEV:SDEV + 6, j], out)
-        for a in range(3):
-            for b in range(3):
-                out[a, b] *= inv
-    for a in range(3):
-        out[a, a] -= p * inv
-
-
 @parallel_kernel
 def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
     """Rates of every dynamic, non-ghost particle in [0, n); returns the number of pair interactions."""
@@ -63,8 +47,7 @@ def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
     pairs = 0
     for blk in prange(n_blocks):
         ranges = np.empty((2, 25), dtype=np.int64)
-        sig_i = np.empty((3, 3))
-        sig_j = np.empty((3, 3))
+        s_i = np.empty(6)
         grad_v = np.empty((3, 3))
         s_full = np.empty((3, 3))
         ds = np.empty(6)
@@ -72,14 +55,14 @@ def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
                 continue
-            block_pairs += _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j,
+            block_pairs += _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i,
                                      grad_v, s_full, ds)
         pairs += block_pairs
     return pairs
 
 
 @inline
-def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j, grad_v, s_full, ds):
+def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, s_full, ds):
     h = prm.h
     eta2 = 0.01 * h * h
     row_i = table[ints[MAT, i]]
@@ -88,7 +71,8 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j,
     xi, yi, zi = real[POS, i], real[POS + 1, i], real[POS + 2, i]
     vxi, vyi, vzi = real[VEL, i], real[VEL + 1, i], real[VEL + 2, i]
     rho_i, p_i = real[RHO, i], real[PRES, i]
-    _stress_over_rho2(real, i, p_i, rho_i, solid_i, sig_i)
+    for k in range(6):  # s_i / rho_i^2 (zero for fluids)
+        s_i[k] = real[SDEV + k, i] / (rho_i * rho_i) if solid_i else 0.0
     ax, ay, az = 0.0, 0.0, -prm.gravity
     drho = 0.0
     div_term = 0.0
@@ -129,14 +113,18 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, sig_i, sig_j,
                 beta = 0.5 * (row_i[M.BETA] + row_j[M.BETA])
                 c_bar = 0.5 * (row_i[M.SOUND] + row_j[M.SOUND])
                 pi_ij = (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
-            # momentum, paper 000 eq. 12 with sigma = -P I + s
-            _stress_over_rho2(real, j, p_j, rho_j, solid_j, sig_j)
-            cxx = sig_i[0, 0] + sig_j[0, 0] - pi_ij
-            cyy = sig_i[1, 1] + sig_j[1, 1] - pi_ij
-            czz = sig_i[2, 2] + sig_j[2, 2] - pi_ij
-            cxy = sig_i[0, 1] + sig_j[0, 1]
-            cxz = sig_i[0, 2] + sig_j[0, 2]
-            cyz = sig_i[1, 2] + sig_j[1, 2]
+            # momentum, paper 000 eq. 12 with sigma = -P I + s: isotropic part first, deviatoric if solid
+            iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij
+            cxx = cyy = czz = -iso
+            cxy = cxz = cyz = 0.0
+            if solid_i or solid_j:
+                inv_j = 1.0 / (rho_j * rho_j) if solid_j else 0.0
+                cxx += s_i[0] + inv_j * real[SDEV, j]
+                cyy += s_i[1] + inv_j * real[SDEV + 1, j]
+                czz += s_i[2] + inv_j * real[SDEV + 2, j]
+                cxy += s_i[3] + inv_j * real[SDEV + 3, j]
+                cxz += s_i[4] + inv_j * real[SDEV + 4, j]
+                cyz += s_i[5] + inv_j * real[SDEV + 5, j]
             if solid_i and solid_j and prm.w_spacing > 0.0:
                 fn = (kernel_value(r / h, prm.kernel, prm.sigma) / prm.w_spacing) ** 4
                 cxx += fn * (art_stress[0, i] + art_stress[0, j])

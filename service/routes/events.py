@@ -7,12 +7,11 @@ from __future__ import annotations
 import asyncio
 from collections.abc import AsyncIterator
 
-from fastapi import APIRouter, Depends
+from fastapi import APIRouter
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from starlette.concurrency import run_in_threadpool
 
-from jobs.models import Job
-from jobs.queue import JobNotFound, JobQueue
+from jobs.queue import JobNotFound
 from service import deps
 from service.routes.responses import problems
 from service.schemas import JobSummary
@@ -22,7 +21,7 @@ POLL_S = 0.5  # how often the stream looks at the job [s]
 
 
 @router.get("/jobs/{job_id}/events", response_class=EventSourceResponse, responses=problems(401, 404))
-async def job_events(job: Job = Depends(deps.job), queue: JobQueue = Depends(deps.queue)) -> AsyncIterator[ServerSentEvent]:
+async def job_events(job: deps.JobDep, queue: deps.QueueDep) -> AsyncIterator[ServerSentEvent]:
     """Stream the job's progress until it finishes."""
     seen = None
     count = 0

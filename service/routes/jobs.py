@@ -4,12 +4,11 @@ from __future__ import annotations
 import json
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, Header, Query, Request, Response
+from fastapi import APIRouter, Header, Query, Request, Response
 from starlette.concurrency import run_in_threadpool
 
-from jobs.models import Job, JobState
+from jobs.models import JobState
 from jobs.queue import IdempotencyConflict, JobNotFound, JobQueue, QueueFull, StateConflict
-from jobs.store import JobStore
 from service import deps
 from service.config import Settings
 from service.openapi import SPEC_BODY
@@ -41,9 +40,8 @@ def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue,
 
 
 @router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 422, 503))
-async def submit_job(request: Request, response: Response, idempotency_key: IdempotencyKey = None,
-                     settings: Settings = Depends(deps.settings),
-                     queue: JobQueue = Depends(deps.queue)) -> JobDetail:
+async def submit_job(request: Request, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
+                     idempotency_key: IdempotencyKey = None) -> JobDetail:
     """Validate a scenario spec and queue it; 202 with the job and its `Location`."""
     try:
         body = json.loads(await request.body())
@@ -54,11 +52,11 @@ async def submit_job(request: Request, response: Response, idempotency_key: Idem
 
 
 @router.get("/jobs", responses=problems(401, 422))
-def list_jobs(status: Annotated[list[JobState] | None, Query(description="Only jobs in these states.")] = None,
+def list_jobs(queue: deps.QueueDep,
+              status: Annotated[list[JobState] | None, Query(description="Only jobs in these states.")] = None,
               cursor: Annotated[str | None, Query(pattern=r"^[0-9]{1,18}$",
                                                   description="`next_cursor` of the previous page.")] = None,
-              limit: Annotated[int, Query(ge=1, le=200, description="Jobs per page [-].")] = 50,
-              queue: JobQueue = Depends(deps.queue)) -> JobPage:
+              limit: Annotated[int, Query(ge=1, le=200, description="Jobs per page [-].")] = 50) -> JobPage:
     """Jobs, newest first, one page at a time."""
     jobs, after = queue.page(set(status) if status else None, before=None if cursor is None else int(cursor),
                              limit=limit)
@@ -66,14 +64,14 @@ def list_jobs(status: Annotated[list[JobState] | None, Query(description="Only j
 
 
 @router.get("/jobs/{job_id}", responses=problems(401, 404))
-def get_job(job: Job = Depends(deps.job)) -> JobDetail:
+def get_job(job: deps.JobDep) -> JobDetail:
     """A job's state, progress, timings, error and resolved spec."""
     return JobDetail.of(job)
 
 
 @router.post("/jobs/{job_id}/cancel", status_code=202, responses={200: {"model": JobDetail, "description":
              "Cancelled at once (it was queued)"}, **problems(401, 404, 409)})
-def cancel_job(job_id: str, response: Response, queue: JobQueue = Depends(deps.queue)) -> JobDetail:
+def cancel_job(job_id: str, response: Response, queue: deps.QueueDep) -> JobDetail:
     """Cancel a job: at once when queued (200); a running one stops within seconds, keeping what it wrote (202)."""
     try:
         job = queue.request_cancel(job_id)
@@ -87,7 +85,7 @@ def cancel_job(job_id: str, response: Response, queue: JobQueue = Depends(deps.q
 
 
 @router.delete("/jobs/{job_id}", status_code=204, response_class=Response, responses=problems(401, 404, 409))
-def delete_job(job_id: str, queue: JobQueue = Depends(deps.queue), store: JobStore = Depends(deps.store)) -> Response:
+def delete_job(job_id: str, queue: deps.QueueDep, store: deps.StoreDep) -> Response:
     """Remove a finished job and its files; 409 while it is queued or running."""
     try:
         queue.delete(job_id)

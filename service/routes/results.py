@@ -5,11 +5,11 @@ from __future__ import annotations
 from enum import StrEnum
 from pathlib import Path
 
-from fastapi import APIRouter, Depends
+from fastapi import APIRouter
 from fastapi.responses import FileResponse
 
 from jobs.models import Job
-from jobs.store import RESULT_FILES, WRITTEN_IN_PLACE, JobStore
+from jobs.store import RESULT_FILES, WRITTEN_IN_PLACE, is_image_name
 from service import deps
 from service.problems import ProblemError
 from service.routes.responses import problems
@@ -37,33 +37,35 @@ def _serve(job: Job, path: Path | None, name: str) -> FileResponse:
 
 
 @router.get("/jobs/{job_id}/metrics", response_class=FileResponse, responses=_content("application/json"))
-def get_metrics(job: Job = Depends(deps.job), store: JobStore = Depends(deps.store)) -> FileResponse:
+def get_metrics(job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
     """The job's metrics.json (erosion, penetration, forces...; SI units as named in each key)."""
     return _serve(job, store.result_file(job.id, "metrics.json"), "metrics.json")
 
 
 @router.get("/jobs/{job_id}/timeseries", response_class=FileResponse, responses=_content("text/csv"))
-def get_timeseries(job: Job = Depends(deps.job), store: JobStore = Depends(deps.store)) -> FileResponse:
+def get_timeseries(job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
     """The job's timeseries.csv (one row per recorded step; units in the column names)."""
     return _serve(job, store.result_file(job.id, "timeseries.csv"), "timeseries.csv")
 
 
 @router.get("/jobs/{job_id}/images", responses=problems(401, 404))
-def list_images(job: Job = Depends(deps.job), store: JobStore = Depends(deps.store)) -> ImageList:
+def list_images(job: deps.JobDep, store: deps.StoreDep) -> ImageList:
     """The PNG images the job has rendered so far."""
     return ImageList(items=[Image(name=p.name, url=f"/v1/jobs/{job.id}/images/{p.name}", bytes=p.stat().st_size)
                             for p in store.images(job.id)])
 
 
 @router.get("/jobs/{job_id}/images/{name}", response_class=FileResponse, responses=_content("image/png"))
-def get_image(name: str, job: Job = Depends(deps.job), store: JobStore = Depends(deps.store)) -> FileResponse:
+def get_image(name: str, job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
     """One image (image/png); names are plain `*.png` file names."""
+    if not is_image_name(name):
+        raise ProblemError(404, f"no image {name!r}: image names are plain *.png file names")
     return _serve(job, store.image(job.id, name), name)
 
 
 @router.get("/jobs/{job_id}/files/{name}", response_class=FileResponse,
             responses={200: {"description": "The file", "content": {t: {} for t in sorted(set(RESULT_FILES.values()))}},
                        **problems(401, 404, 409)})
-def get_file(name: ResultFile, job: Job = Depends(deps.job), store: JobStore = Depends(deps.store)) -> FileResponse:
+def get_file(name: ResultFile, job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
     """A file of the job folder: result.h5 (HDF5 snapshots), spec.json, metrics.json, timeseries.csv, log.txt."""
     return _serve(job, store.result_file(job.id, name.value), name.value)

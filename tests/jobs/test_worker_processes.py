@@ -1,7 +1,9 @@
 """Real worker processes on the real engine (tiny specs): a killed child is retried from its checkpoint,
-and a killed supervisor takes its child down and, restarted, completes the job exactly once."""
+a killed supervisor takes its child down and, restarted, completes the job exactly once, and an attempt
+never writes a job folder while an older attempt still holds it."""
 from __future__ import annotations
 
+import fcntl
 import os
 import signal
 import subprocess
@@ -12,12 +14,15 @@ import h5py
 import psutil
 import pytest
 
+from jobs.child import LOCK
 from jobs.config import WorkerSettings
+from jobs.executor import Outcome, Task
+from jobs.local import LocalExecutor
 from jobs.models import JobState
 from jobs.queue import JobQueue
 from jobs.store import JobStore
 from jobs.supervisor import Supervisor
-from tests.conftest import ROOT, poll
+from tests.conftest import JOB_TIMEOUT, ROOT, poll
 
 FAST = {"JETSPH_LEASE_S": "3", "JETSPH_POLL_S": "0.1", "JETSPH_THREADS_PER_JOB": "1", "JETSPH_RENDER": "false"}
 LONG = ("end_time=0.4", "output_interval=0.02")  # a few seconds of a warm engine, a checkpoint every few 100 ms
@@ -29,10 +34,10 @@ def _child_pid(queue: JobQueue, job_id: str, attempt: int) -> int:
         job = queue.get(job_id)
         return (job.attempts == attempt and job.child and job.progress > 0.1
                 and JobStore(queue.path.parent / "jobs").has_checkpoint(job_id) and int(job.child.split()[1]))
-    return poll(ready, 120, f"attempt {attempt} to run past a checkpoint")
+    return poll(ready, JOB_TIMEOUT, f"attempt {attempt} to run past a checkpoint")
 
 
-def _finished(queue: JobQueue, job_id: str, timeout: float = 120):
+def _finished(queue: JobQueue, job_id: str, timeout: float = JOB_TIMEOUT):
     return poll(lambda: (j := queue.get(job_id)).terminal and j, timeout, "the job to finish")
 
 
@@ -87,3 +92,19 @@ def test_killed_supervisor_restarted_completes_the_job_exactly_once(warm_engine,
     assert done.state is JobState.SUCCEEDED and done.attempts == 2
     log = (tmp_path / "jobs" / job.id / "log.txt").read_text()
     assert log.count("started on") == 2 and log.count("ended: done") == 1
+
+
+def test_an_attempt_waits_while_a_stale_one_holds_the_folder(warm_engine, tmp_path: Path, tiny_spec):
+    store = JobStore(tmp_path)
+    folder = store.prepare("j1", tiny_spec())
+    stale = os.open(folder / LOCK, os.O_CREAT | os.O_RDWR)
+    fcntl.flock(stale, fcntl.LOCK_EX)  # a stale attempt of a worker that lost its lease still runs
+    task = Task("j1", 2, tiny_spec(), folder, resume=False, render=False, threads=1)
+    execution = LocalExecutor(tmp_path / "cache").start(task)
+    try:
+        poll(lambda: "waiting for an earlier attempt" in (folder / "log.txt").read_text(), 30, "the attempt to wait")
+        assert execution.wait(1.0) is None and not (folder / "metrics.json").exists()
+        os.close(stale)  # the stale attempt ends
+        assert poll(lambda: execution.wait(0.5), JOB_TIMEOUT, "the attempt to finish") == Outcome("done", "")
+    finally:
+        execution.kill()

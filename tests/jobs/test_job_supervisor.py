@@ -132,7 +132,7 @@ def test_shutdown_hands_the_job_back_without_using_an_attempt(make):
 
 def test_a_lost_lease_abandons_the_attempt(make):
     ex = ScriptedExecutor(Outcome("done"), run_s=60)
-    sup, queue, job_id = make(ex)
+    _, queue, job_id = make(ex)
     poll(lambda: ex.executions, 5, "the attempt to start")
     with sqlite3.connect(queue.path) as db:  # another worker recovered and claimed it (as after a long stall)
         db.execute("UPDATE jobs SET lease_owner = 'other', attempts = attempts + 1 WHERE id = ?", (job_id,))

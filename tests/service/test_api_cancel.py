@@ -8,7 +8,7 @@ from pathlib import Path
 import psutil
 
 from jobs.queue import JobQueue
-from tests.conftest import poll
+from tests.conftest import JOB_TIMEOUT, poll
 
 
 def _state(client, path: str, *states: str):
@@ -19,7 +19,7 @@ def _state(client, path: str, *states: str):
 def test_cancel_a_running_job(worker_api, tiny_spec, tmp_path: Path):
     with worker_api() as client:
         path = client.post("/v1/jobs", json=tiny_spec("end_time=2.0")).headers["location"]
-        poll(lambda: (j := _state(client, path, "running")) and j["progress"]["fraction"] > 0, 60,
+        poll(lambda: (j := _state(client, path, "running")) and j["progress"]["fraction"] > 0, JOB_TIMEOUT,
              "the job to make progress")
         child = psutil.Process(int(JobQueue(tmp_path / "jobs.db").get(path.rsplit("/", 1)[1]).child.split()[1]))
 
@@ -35,7 +35,7 @@ def test_cancel_a_running_job(worker_api, tiny_spec, tmp_path: Path):
         assert client.post(f"{path}/cancel").status_code == 409
 
         after = client.post("/v1/jobs", json=tiny_spec()).headers["location"]  # the worker is free again
-        poll(lambda: _state(client, after, "succeeded"), 60, "the next job to succeed")
+        poll(lambda: _state(client, after, "succeeded"), JOB_TIMEOUT, "the next job to succeed")
 
 
 def test_cancel_a_queued_job_at_once(api, tiny_spec):

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import httpx
 
-from tests.conftest import poll
+from tests.conftest import JOB_TIMEOUT, poll
 from tests.service.conftest import free_port
 
 
@@ -16,7 +16,7 @@ def test_restart_keeps_and_runs_queued_jobs(serve_process, tiny_spec, tmp_path: 
     base = f"http://127.0.0.1:{port}"
     first = serve_process(tmp_path, port)
     ids = [httpx.post(f"{base}/v1/jobs", json=tiny_spec(f"end_time={t}")).json()["id"] for t in (0.4, 0.05, 0.05)]
-    poll(lambda: httpx.get(f"{base}/v1/jobs/{ids[0]}").json()["progress"]["fraction"] > 0.05, 60,
+    poll(lambda: httpx.get(f"{base}/v1/jobs/{ids[0]}").json()["progress"]["fraction"] > 0.05, JOB_TIMEOUT,
          "the first job to run")
     first.send_signal(signal.SIGTERM)
     first.wait(timeout=30)
@@ -25,7 +25,7 @@ def test_restart_keeps_and_runs_queued_jobs(serve_process, tiny_spec, tmp_path: 
     states = httpx.get(f"{base}/v1/jobs").json()["items"]
     assert sorted(j["id"] for j in states) == sorted(ids)  # nothing lost
     assert {j["id"]: j["state"] for j in states}[ids[1]] == "queued"
-    jobs = [poll(lambda i=i: (j := httpx.get(f"{base}/v1/jobs/{i}").json())["state"] == "succeeded" and j, 60,
+    jobs = [poll(lambda i=i: (j := httpx.get(f"{base}/v1/jobs/{i}").json())["state"] == "succeeded" and j, JOB_TIMEOUT,
                  "the job to succeed") for i in ids]
     assert [j["attempts"] for j in jobs] == [1, 1, 1]  # the handed-back job did not use up an attempt
     log = httpx.get(f"{base}/v1/jobs/{ids[0]}/files/log.txt").text

@@ -1,0 +1,108 @@
+"""Crater metrics of a waterjet run, from the final particle state (host-side NumPy, not jitted).
+
+Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in 2D, sqrt(x^2 + y^2) in 3D):
+- a rock particle is REMOVED when it has failed AND its distance from its initial position exceeds
+  REMOVAL_DISPLACEMENT x dx (half a spacing: it has left its lattice site, so its volume is no longer
+  rock in place). A failed particle still sitting in its site counts as failed, not removed: paper 000
+  reports the hole left once fractured particles are ejected, and the repulsion is what ejects them.
+- the crater is the set of initial lattice cells (dx^dim each) of removed particles;
+- depth on the axis: deepest bottom edge (-z0 + dx/2) of a removed cell with r0 < dx (the axis column);
+- crater profile: for radial bins of width dx, the deepest bottom edge of removed cells in the bin
+  (0 where none), written as crater_profile.csv (radius_m = bin centre, depth_m);
+- entrance diameter: 2 x (outer edge r0 + dx/2 of the farthest removed cell in the top layer z0 > -dx);
+- crater volume: removed cells x dx^dim, mirrored to the full jet (2D: x 2, an area per unit thickness
+  in m^2 = m^3/m; 3D: x 4, m^3);
+- excavated ratio: removed rock mass / initial rock mass x 100 % (paper 000's "excavated ratio"; the
+  rock block is the one simulated, so the ratio depends on the block size, as in the paper);
+- depth/diameter ratio: depth on the axis / entrance diameter (> 1 columnar, < 1 bowl-shaped);
+- peak impact pressure: largest Shepard-interpolated pressure at the impact point (0, 0, 0) over the
+  time series (sampled 20 times per output interval).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from engine.io.files import write_csv
+from engine.particles.fields import DYNAMIC
+
+REMOVAL_DISPLACEMENT = 0.5  # removed: failed and moved more than this many spacings from its site [-]
+
+
+def stress_invariants(pressure: np.ndarray, sdev: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Von Mises stress [Pa] and largest principal total stress (tension positive) [Pa] per particle.
+
+    sdev: (n, 6) deviatoric stress xx, yy, zz, xy, xz, yz; total stress sigma = -p I + s."""
+    s = np.asarray(sdev, float).reshape(-1, 6)
+    j2 = 0.5 * (s[:, 0] ** 2 + s[:, 1] ** 2 + s[:, 2] ** 2) + s[:, 3] ** 2 + s[:, 4] ** 2 + s[:, 5] ** 2
+    sigma = np.zeros((len(s), 3, 3))
+    for k, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
+        sigma[:, a, b] = sigma[:, b, a] = s[:, k]
+    sigma[:, [0, 1, 2], [0, 1, 2]] -= np.asarray(pressure, float).reshape(-1, 1)
+    return np.sqrt(3.0 * j2), np.linalg.eigvalsh(sigma)[:, -1]
+
+
+def removed_mask(pos: np.ndarray, pos0: np.ndarray, failed: np.ndarray, dx: float) -> np.ndarray:
+    """Rock particles counted as removed (failed and displaced > REMOVAL_DISPLACEMENT dx)."""
+    moved = np.linalg.norm(pos - pos0, axis=1) > REMOVAL_DISPLACEMENT * dx
+    return (failed != 0) & moved
+
+
+def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension: int) -> dict:
+    """Depth, entrance diameter, volume and profile from the initial positions of removed particles."""
+    r0 = np.abs(pos0[:, 0]) if dimension == 2 else np.hypot(pos0[:, 0], pos0[:, 1])
+    z0 = pos0[:, 2]
+    bottom = -z0 + 0.5 * dx
+    n_bins = max(int(np.ceil(r0.max() / dx)), 1) if len(r0) else 1
+    bins = np.minimum((r0 / dx).astype(int), n_bins - 1)
+    profile = np.zeros(n_bins)
+    np.maximum.at(profile, bins[removed], bottom[removed])
+    top = removed & (z0 > -dx)
+    diameter = 2.0 * float((r0[top] + 0.5 * dx).max()) if top.any() else 0.0
+    depth = float(profile[0])
+    mirror = 2.0 if dimension == 2 else 4.0
+    return {"depth_m": depth, "entrance_diameter_m": diameter,
+            "volume": mirror * float(removed.sum()) * dx ** dimension,
+            "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
+
+
+def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out_dir: Path) -> dict:
+    """metrics.json["scenario"] of a waterjet run and DIR/crater_profile.csv (definitions: module doc)."""
+    materials = sim.state.materials
+    rock_id = materials.id_of("rock")
+    mat, kind = sim.field("material_id"), sim.field("kind")
+    rock = (mat == rock_id) & (kind == DYNAMIC)
+    dx, dim = spec.particle_spacing, spec.dimension
+    pos, pos0 = sim.field("position")[rock], sim.field("initial_position")[rock]
+    failed, mass = sim.field("failed")[rock], sim.field("mass")[rock]
+    removed = removed_mask(pos, pos0, failed, dx)
+    geom = crater_geometry(pos0, removed, dx, dim)
+    write_csv(Path(out_dir) / "crater_profile.csv", ["radius_m", "depth_m"],
+              np.column_stack([geom["profile_radius_m"], geom["profile_depth_m"]]).tolist())
+    ejected = removed & (pos[:, 2] > 0.0)
+    von_mises, principal = stress_invariants(sim.field("pressure")[rock], sim.field("deviatoric_stress")[rock])
+    intact = failed == 0
+    table = np.array(rows) if rows else np.empty((0, len(columns)))
+    peak = None
+    if len(table) and "impact_pressure" in columns:
+        p = table[:, columns.index("impact_pressure")]
+        peak = float(np.nanmax(p)) if np.isfinite(p).any() else None
+    diameter = geom["entrance_diameter_m"]
+    return {
+        "crater_depth_m": geom["depth_m"],
+        "entrance_diameter_m": diameter,
+        "crater_volume": geom["volume"],
+        "crater_volume_unit": "m^2 (area per unit thickness, plane strain)" if dim == 2 else "m^3",
+        "excavated_ratio_percent": 100.0 * float(mass[removed].sum() / mass.sum()) if len(mass) else 0.0,
+        "depth_to_diameter": geom["depth_m"] / diameter if diameter > 0 else None,
+        "failed_particles": int(failed.sum()),
+        "removed_particles": int(removed.sum()),
+        "ejected_particles": int(ejected.sum()),
+        "rock_particles": int(rock.sum()),
+        "peak_impact_pressure_pa": peak,
+        "max_von_mises_intact_pa": float(von_mises[intact].max()) if intact.any() else 0.0,
+        "max_principal_stress_intact_pa": float(principal[intact].max()) if intact.any() else 0.0,
+        "counts_are_for": "the simulated half (2D) / quarter (3D) model; lengths, volume and ratio for the full jet",
+        "removal_rule": f"failed and displaced > {REMOVAL_DISPLACEMENT} dx from the initial position",
+    }

@@ -1,0 +1,112 @@
+"""`jetsph bench`: particle-steps per second, pair interactions per second and peak memory.
+
+Cases
+- dam_break_3d: the SPHERIC Test 2 tank of PySPH's `dam_break_3d` example (tank 3.22 x 1.0 x 1.0 m,
+  water column 1.228 x 1.0 x 0.55 m, dx = 0.02 m, h = 1.3 dx, c0 = 10 sqrt(2 g 0.55)), three wall layers,
+  about 170,000 particles; also reports the wall time to simulate 0.02 s (time to solution).
+- block_1m: a 100^3 block of water (1,000,000 particles) falling freely.
+Each case and thread count runs in its own process, so peak memory is per case and the JIT cache is warm
+(a warm-up process compiles first).
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+CASES = ("dam_break_3d", "block_1m")
+DAM_BREAK_SIMULATED_S = 0.02
+
+
+def case_spec(case: str):
+    """The spec of a benchmark case."""
+    from engine.spec import parse_spec
+
+    if case == "dam_break_3d":
+        return parse_spec({
+            "title": "SPHERIC Test 2 dam break (PySPH dam_break_3d set-up)", "dimension": 3,
+            "particle_spacing": 0.02, "end_time": 1.0, "output_interval": 1.0,
+            "materials": {"water": {"model": "fluid", "sound_speed": 10.0 * (2 * 9.81 * 0.55) ** 0.5}},
+            "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [1.228, 1.0, 0.55]}],
+            "walls": [{"shape": "tank", "inner_lower": [0.0, 0.0, 0.0], "inner_upper": [3.22, 1.0, 1.0]}],
+            "domain": {"lower": [-0.2, -0.2, -0.2], "upper": [3.42, 1.2, 1.6]}})
+    if case == "block_1m":
+        return parse_spec({
+            "title": "1,000,000-particle falling water block", "dimension": 3, "particle_spacing": 0.01,
+            "end_time": 1.0, "output_interval": 1.0,
+            "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
+            "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [1.0, 1.0, 1.0],
+                        "velocity": [0.0, 0.0, -0.5]}],
+            "domain": {"lower": [-0.3, -0.3, -1.0], "upper": [1.3, 1.3, 1.3]}})
+    raise ValueError(f"unknown bench case {case!r}; known: {CASES}")
+
+
+def measure(case: str, steps: int | None) -> dict:
+    """Run one case in this process and return its figures."""
+    from engine.integrate.simulation import Simulation
+    from engine.runner import peak_memory_mb
+    from engine.scenarios import build
+
+    import numba
+
+    sim = Simulation(build(case_spec(case)))
+    sim.initialise()
+    sim.advance_to(1.0, max_steps=1)  # compiled code loaded, caches warm
+    steps0, pairs0, t0 = sim.steps, sim.pairs, sim.time
+    started = time.perf_counter()
+    if case == "dam_break_3d" and steps is None:
+        sim.advance_to(t0 + DAM_BREAK_SIMULATED_S)
+    else:
+        sim.advance_to(1.0, max_steps=steps or 20)
+    wall = time.perf_counter() - started
+    n = sim.state.n
+    taken = sim.steps - steps0
+    out = {"case": case, "particles": n, "steps": taken, "threads": numba.get_num_threads(),
+           "particle_steps_per_s": n * taken / wall, "pair_interactions_per_s": (sim.pairs - pairs0) / wall,
+           "pairs_per_particle": (sim.pairs - pairs0) / max(n * taken, 1), "peak_rss_mb": peak_memory_mb(),
+           "wall_s": wall, "simulated_s": sim.time - t0}
+    return out
+
+
+def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | None, as_json: bool) -> int:
+    """Run every case at every thread count, each in a fresh process; print a table or JSON lines."""
+    cases = cases or list(CASES)
+    threads = threads or [1, 2]
+    for case in cases:
+        case_spec(case)  # validates the name
+    subprocess.run([sys.executable, "-c", "from engine.bench import warm_up; warm_up()"], check=True)
+    if not as_json:
+        print(f"{'case':<14}{'threads':>8}{'particles':>11}{'steps':>7}{'M p-steps/s':>13}{'M pairs/s':>11}"
+              f"{'peak MB':>9}{'wall s':>8}{'sim s':>9}")
+    for case in cases:
+        for n_threads in threads:
+            env = {**os.environ, "NUMBA_NUM_THREADS": str(n_threads)}
+            code = f"import json; from engine.bench import measure; print(json.dumps(measure({case!r}, {steps!r})))"
+            proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+            if proc.returncode != 0:
+                print(proc.stderr, file=sys.stderr)
+                return proc.returncode
+            row = json.loads(proc.stdout.strip().splitlines()[-1])
+            if as_json:
+                print(json.dumps(row), flush=True)
+            else:
+                print(f"{row['case']:<14}{row['threads']:>8}{row['particles']:>11}{row['steps']:>7}"
+                      f"{row['particle_steps_per_s'] / 1e6:>13.3f}{row['pair_interactions_per_s'] / 1e6:>11.1f}"
+                      f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}", flush=True)
+    return 0
+
+
+def warm_up() -> None:
+    """Compile (or load from cache) every kernel once on a tiny 3D case."""
+    from engine.integrate.simulation import Simulation
+    from engine.scenarios import build
+    from engine.spec import parse_spec
+
+    spec = parse_spec({"dimension": 3, "particle_spacing": 0.05, "end_time": 0.01, "output_interval": 0.01,
+                       "bodies": [{"lower": [0, 0, 0], "upper": [0.2, 0.2, 0.2]}],
+                       "walls": [{"shape": "tank", "inner_lower": [0, 0, 0], "inner_upper": [0.3, 0.2, 0.3]}]})
+    sim = Simulation(build(spec))
+    sim.initialise()
+    sim.advance_to(0.005)

@@ -1,0 +1,34 @@
+"""Particle counts of specs from lattice sizes alone: no arrays, no Numba, so the service can cap a
+request's size cheaply (a spec with a tiny spacing must not allocate anything)."""
+from __future__ import annotations
+
+import math
+
+from engine.spec.models import BoxBody, CustomSpec, Tank
+
+
+def _lattice_count(spec: CustomSpec, lower, upper) -> int:
+    axes = (0, 2) if spec.dimension == 2 else (0, 1, 2)
+    return math.prod(max(round((upper[a] - lower[a]) / spec.particle_spacing), 1) for a in axes)
+
+
+def estimate_custom(spec: CustomSpec) -> int:
+    """Particle count of a custom spec from lattice sizes alone (no arrays: safe for huge specs)."""
+    dx, total = spec.particle_spacing, 0
+    for body in spec.bodies:
+        if isinstance(body, BoxBody):
+            total += _lattice_count(spec, spec.vector(body.lower, "l"), spec.vector(body.upper, "u"))
+        elif spec.dimension == 2:
+            total += round(math.pi * body.radius ** 2 / dx ** 2)
+        else:
+            total += round(math.pi * body.radius ** 2 * max(body.length, dx) / dx ** 3)
+    for wall in spec.walls:
+        if isinstance(wall, Tank):
+            lo, hi = spec.vector(wall.inner_lower, "l"), spec.vector(wall.inner_upper, "u")
+            pad = wall.layers * dx
+            outer_lo = [lo[0] - pad, lo[1] - pad, lo[2] - pad]
+            outer_hi = [hi[0] + pad, hi[1] + pad, hi[2]]
+            total += _lattice_count(spec, outer_lo, outer_hi) - _lattice_count(spec, lo, hi)
+        else:
+            total += _lattice_count(spec, spec.vector(wall.lower, "l"), spec.vector(wall.upper, "u"))
+    return total

@@ -1,0 +1,121 @@
+"""The `waterjet` scenario: a continuous jet from a nozzle onto a rock block (paper 000 §3.4).
+
+Layout (half model in 2D on the symmetry plane x = 0, quarter model in 3D on x = 0 and y = 0):
+- rock: lattice filling 0 <= x (, y) <= W/2, -D <= z <= 0; its top z = 0 is a free surface;
+- walls: `wall_layers` of fixed particles under the block and beside its far side(s);
+- nozzle: a buffer of INFLOW particles, 0 <= r <= d/2, from the exit z = standoff up one buffer length,
+  moving at -v; released as water when crossing the exit and refilled upstream until the jet stops;
+- optionally the jet column already in flight between the exit and 2 dx above the rock;
+- domain: wide and tall enough that water leaving at the jet speed stays inside until end_time.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine.boundaries.inflow import advance_inflow  # noqa: F401  (documented partner of the buffer)
+from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, WALL
+from engine.particles.materials import build_material_table
+from engine.scenarios import geometry as geo
+from engine.scenarios.state import InitialState, ParticleBlock, assemble
+from engine.spec.models import FluidMaterial, WaterjetSpec
+from engine.sph.kernels import SUPPORT
+
+BUFFER_SUPPORTS = 2  # nozzle buffer length in kernel supports (the released front sees a full support)
+
+
+def _in_disc(points: np.ndarray, radius: float, dimension: int) -> np.ndarray:
+    r2 = points[:, 0] ** 2 + (points[:, 1] ** 2 if dimension == 3 else 0.0)
+    return r2 <= radius * radius
+
+
+def _jet_points(spec: WaterjetSpec, z_lo: float, z_hi: float) -> np.ndarray:
+    """Lattice points of the jet cross-section (x, y >= 0) between z_lo and z_hi (cell-centred)."""
+    dx, dim, r = spec.particle_spacing, spec.dimension, 0.5 * spec.nozzle_diameter
+    pts = geo.lattice_box((0.0, 0.0, z_lo), (r, r, z_hi), dx, dim)
+    return pts[_in_disc(pts, r, dim)]
+
+
+def jet_geometry(spec: WaterjetSpec) -> dict:
+    """Derived jet numbers: speed, buffer length, flow particles per second, jet stop time."""
+    dx, dim = spec.particle_spacing, spec.dimension
+    v = spec.resolved_jet_velocity
+    support = SUPPORT * spec.numerics.smoothing_ratio * dx
+    buffer = math.ceil(BUFFER_SUPPORTS * support / dx) * dx  # a whole number of layers keeps the lattice
+    per_layer = len(_jet_points(spec, 0.0, dx))
+    stop = spec.jet_duration if spec.jet_duration is not None else spec.end_time
+    return {"velocity": v, "buffer": buffer, "per_layer": per_layer, "stop": min(stop, spec.end_time),
+            "support": support}
+
+
+def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
+    """Escape box: water splashing at up to the jet speed for the run stays inside (plus 4 supports)."""
+    dx, dim = spec.particle_spacing, spec.dimension
+    reach = jet["velocity"] * spec.end_time + 4.0 * jet["support"]
+    half = 0.5 * spec.resolved_rock_width + spec.wall_layers * dx
+    top = spec.standoff + jet["buffer"]
+    lo = np.array([-jet["support"], -jet["support"], -spec.resolved_rock_depth - (spec.wall_layers + 4) * dx])
+    hi = np.array([half + reach, half + reach, top + reach])
+    if dim == 2:
+        lo[1], hi[1] = -jet["support"], jet["support"]
+    return lo, hi
+
+
+def build_waterjet(spec: WaterjetSpec) -> InitialState:
+    """Particle set of a waterjet spec."""
+    dx, dim = spec.particle_spacing, spec.dimension
+    jet = jet_geometry(spec)
+    v = jet["velocity"]
+    water = FluidMaterial(sound_speed=spec.water_sound_speed or 10.0 * v)
+    rock = spec.rock_material()
+    materials = build_material_table({"water": water, "rock": rock}, v)
+    w_id, r_id = materials.id_of("water"), materials.id_of("rock")
+    half, depth, layers = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth, spec.wall_layers
+    rock_pts = geo.lattice_box((0.0, 0.0, -depth), (half, half, 0.0), dx, dim)
+    pad = layers * dx
+    outer = geo.lattice_box((0.0, 0.0, -depth - pad), (half + pad, half + pad, 0.0), dx, dim)
+    wall_pts = outer[~geo.inside_box(outer, (0.0, 0.0, -depth), (half, half, 0.0), dim)]
+    blocks = [ParticleBlock(points=wall_pts, kind=WALL, material_id=r_id, wall_condition=NO_SLIP),
+              ParticleBlock(points=rock_pts, kind=DYNAMIC, material_id=r_id)]
+    buffer_pts = _jet_points(spec, spec.standoff, spec.standoff + jet["buffer"])
+    velocity = (0.0, 0.0, -v)
+    blocks.append(ParticleBlock(points=buffer_pts, kind=INFLOW, material_id=w_id, velocity=velocity))
+    if spec.prefill_column and spec.standoff > 3.0 * dx:
+        column = _jet_points(spec, 2.0 * dx, spec.standoff)
+        blocks.append(ParticleBlock(points=column, kind=DYNAMIC, material_id=w_id, velocity=velocity))
+    released = int(math.ceil(jet["stop"] * v / dx) + 2) * jet["per_layer"]
+    inflow = {"has_inflow": True, "inflow_exit": np.array([0.0, 0.0, spec.standoff]),
+              "inflow_direction": np.array([0.0, 0.0, -1.0]), "inflow_buffer_length": jet["buffer"],
+              "inflow_stop_time": jet["stop"]}
+    repulsion = (v * v if spec.repulsion_strength is None else spec.repulsion_strength,
+                 spec.repulsion_range or dx)
+    planes = [(0, 0.0)] + ([(1, 0.0)] if dim == 3 else [])
+    rho_w = water.density
+    resolved = {
+        "jet_velocity_m_s": v, "driving_pressure_pa": (spec.driving_pressure if spec.driving_pressure
+                                                       else rho_w * (v / spec.discharge_coefficient) ** 2 / 2),
+        "discharge_coefficient": spec.discharge_coefficient, "stagnation_pressure_pa": 0.5 * rho_w * v * v,
+        "water_sound_speed_m_s": water.sound_speed, "jet_stop_time_s": jet["stop"],
+        "nozzle_buffer_length_m": jet["buffer"], "rock_width_m": 2 * half, "rock_depth_m": depth,
+        "rock_particles": len(rock_pts), "repulsion_strength_m2_s2": repulsion[0],
+        "repulsion_range_m": repulsion[1], "rock_failure": rock.failure.model_dump(),
+        "model_fraction": "half (symmetry plane x=0)" if dim == 2 else "quarter (planes x=0, y=0)",
+    }
+    state = assemble(spec, blocks, materials, planes=planes, domain=_domain(spec, jet),
+                     extra_capacity=released, repulsion=repulsion, resolved=resolved, inflow=inflow)
+    probe = np.array([[0.0, 0.0, 0.0]])  # the impact point on the original surface, on the axis
+    state.geometry = state.geometry._replace(probes=np.concatenate([state.geometry.probes, probe]))
+    state.probe_names = [*state.probe_names, "impact"]
+    return state
+
+
+def estimate_waterjet(spec: WaterjetSpec) -> int:
+    """Most particles the run holds (rock, walls, buffer, column and every released jet particle)."""
+    dx, dim = spec.particle_spacing, spec.dimension
+    jet = jet_geometry(spec)
+    cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
+    rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
+    solid = cols * rows * (cols if dim == 3 else 1)
+    layers = (spec.standoff + jet["buffer"]) / dx + jet["stop"] * jet["velocity"] / dx
+    return int(solid + layers * jet["per_layer"])

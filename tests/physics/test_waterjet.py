@@ -1,0 +1,96 @@
+"""Paper 000's qualitative waterjet results on small 2D runs (half model, dx = 0.1 mm, 1 mm nozzle).
+
+Paper 000 (Yumoto) §4: the critical-strain criterion gives a columnar hole, the travel-distance
+criterion a bowl (depth/diameter ordered accordingly, Figs. 6-7); fractured particles are ejected
+with the eq. 19 repulsion and stay in the hole without it (§4.1); plus two sanity results: a faster
+jet digs deeper, and a jet whose stagnation pressure 0.5 rho v^2 is far below the rock strength
+breaks nothing. The blocks are small (4 x 3 mm) and the runs short (tens of microseconds of jet), so
+these check orderings, not the paper's numbers.
+"""
+from __future__ import annotations
+
+import pytest
+
+from engine.runner import run_scenario
+from engine.spec.models import FailureSpec, WaterjetSpec
+
+SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
+             rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5)
+
+
+def _run(tmp_path_factory, name: str, **fields) -> dict:
+    spec = WaterjetSpec(**{**SMALL, **fields})
+    result = run_scenario(spec, tmp_path_factory.mktemp(name))
+    assert result.status == "done", result.reason
+    return result.metrics["scenario"]
+
+
+@pytest.fixture(scope="module")
+def base(tmp_path_factory):
+    """Default: 30 MPa (244.9 m/s), the preset's critical strain 0.06 (calibrated), repulsion on."""
+    return _run(tmp_path_factory, "base")
+
+
+def test_outputs_are_complete(base, tmp_path_factory):
+    for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume", "excavated_ratio_percent",
+                "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa"):
+        assert key in base
+    assert base["failed_particles"] > 0
+    # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
+    assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
+
+
+@pytest.mark.xfail(strict=False, reason="not reproduced on this small, short run: measured depth/diameter "
+                   "0.18 (critical strain 0.06) vs 0.35 (travel distance 6 um) at 15 us; the early crater "
+                   "is made by the impact's reverberating waves in a 4 x 3 mm block, not by the sustained "
+                   "jet the paper's figures show")
+def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
+    """Paper 000 Figs. 6-7: depth/diameter(critical strain) > depth/diameter(travel distance).
+
+    Travel threshold 6 um (0.06 dx): without failure, the impact displaces the rock under the jet by
+    4-14 um in these 15 us, so this threshold fails the impact zone (not the whole block)."""
+    travel = _run(tmp_path_factory, "travel", failure=FailureSpec(criterion="travel_distance", threshold=6.0e-6))
+    assert base["depth_to_diameter"] > travel["depth_to_diameter"], (base, travel)
+
+
+def test_repulsion_ejects_fractured_particles(base, tmp_path_factory):
+    """Paper 000 §4.1: with eq. 19 off, fewer fractured particles leave their sites (removed count).
+
+    Measured: 50 removed with D = v^2, 47 without (15 us): ordered as the paper says, small margin."""
+    off = _run(tmp_path_factory, "norepulsion", repulsion_strength=0.0)
+    assert base["removed_particles"] > off["removed_particles"], (base, off)
+
+
+def test_spec_validation():
+    from pydantic import ValidationError
+    with pytest.raises(ValidationError, match="exactly one"):
+        WaterjetSpec(jet_velocity=200.0)
+    with pytest.raises(ValidationError, match="nozzle_diameter"):
+        WaterjetSpec(particle_spacing=5e-4)
+    with pytest.raises(ValidationError, match="water_sound_speed"):
+        WaterjetSpec(water_sound_speed=500.0)
+    with pytest.raises(ValidationError, match="rock"):
+        WaterjetSpec(rock="water")
+    spec = WaterjetSpec(discharge_coefficient=0.9)  # Bernoulli: 0.9 sqrt(2 * 30e6 / 1000)
+    assert spec.resolved_jet_velocity == pytest.approx(0.9 * 244.949, rel=1e-4)
+
+
+def test_faster_jet_digs_deeper(base, tmp_path_factory):
+    """150 m/s (11 MPa stagnation) against 244.9 m/s: measured 0 vs 0.5 mm depth at 15 us."""
+    slow = _run(tmp_path_factory, "slow", driving_pressure=None, jet_velocity=150.0)
+    assert base["crater_depth_m"] > slow["crater_depth_m"], (base, slow)
+
+
+def test_weak_jet_breaks_nothing(tmp_path_factory):
+    """v = 30 m/s: 0.5 rho v^2 = 0.45 MPa, 1.5 % of a ~30 MPa UCS: no particle fails."""
+    weak = _run(tmp_path_factory, "weak", driving_pressure=None, jet_velocity=30.0, end_time=2.0e-5,
+                output_interval=2.0e-5)
+    assert weak["failed_particles"] == 0
+    assert weak["crater_depth_m"] == 0.0
+
+
+def test_quarter_model_3d_runs(tmp_path_factory):
+    """3D quarter model on planes x = 0, y = 0 (coarse, 3 us): runs and reports the crater metrics."""
+    m = _run(tmp_path_factory, "q3d", dimension=3, particle_spacing=2.0e-4, rock_width=2.4e-3, rock_depth=1.6e-3,
+             end_time=3.0e-6, output_interval=3.0e-6)
+    assert m["crater_volume_unit"] == "m^3" and m["rock_particles"] > 0

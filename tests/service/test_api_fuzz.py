@@ -1,0 +1,39 @@
+"""Property-based fuzz of the published OpenAPI (schemathesis, bounded): no request makes the service fail
+(no 5xx) and every answer conforms to the documented statuses, media types and schemas."""
+from __future__ import annotations
+
+import pytest
+import schemathesis
+from hypothesis import HealthCheck, settings
+
+from service.config import Settings
+from tests.service.conftest import live_app
+
+KEY = "fuzz-key"  # the API key is set, so the fuzz also checks that wrong or missing keys are refused
+
+
+@pytest.fixture(scope="module")
+def fuzzed(tmp_path_factory: pytest.TempPathFactory):
+    settings = Settings(data_dir=tmp_path_factory.mktemp("fuzz"), workers=0, max_particles=50_000, api_key=KEY)
+    with live_app(settings) as client:
+        yield client
+
+
+@pytest.fixture
+def api_schema(fuzzed):
+    return schemathesis.openapi.from_url(f"{fuzzed.base_url}/openapi.json")
+
+
+schema = schemathesis.pytest.from_fixture("api_schema")
+
+
+@schema.parametrize()
+@settings(max_examples=6, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.function_scoped_fixture])
+def test_openapi_fuzz_finds_no_server_error(case):
+    # Excluded: schema-valid specs may still get 422 (cross-field rules such as output_interval <= end_time,
+    # and the service's caps, are not expressible in JSON Schema); and the engine's specs validate in
+    # pydantic's lax mode, which accepts some schema-violating values (false as 0.0).
+    case.call_and_validate(headers={"X-API-Key": KEY}, timeout=10,
+                          excluded_checks=[schemathesis.checks.positive_data_acceptance,
+                                           schemathesis.checks.negative_data_rejection])

@@ -1,0 +1,86 @@
+"""CLI contract: exit codes, files written, schema, examples."""
+import json
+import subprocess
+import sys
+
+import h5py
+
+from engine.spec.examples import example_path, list_examples
+
+
+def _jetsph(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "engine.cli", *args], capture_output=True, text=True, **kw)
+
+
+def test_run_writes_the_contracted_files(tmp_path):
+    out = tmp_path / "run"
+    proc = _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(out), "--set", "end_time=0.02",
+                   "--set", "output_interval=0.01")
+    assert proc.returncode == 0, proc.stderr
+    for name in ("spec.json", "result.h5", "timeseries.csv", "metrics.json", "checkpoint.npz"):
+        assert (out / name).exists(), name
+    spec = json.loads((out / "spec.json").read_text())
+    assert spec["end_time"] == 0.02 and spec["numerics"]["kernel"] == "cubic_spline"  # defaults filled
+    metrics = json.loads((out / "metrics.json").read_text())
+    run = metrics["run"]
+    for key in ("particles", "steps", "simulated_time_s", "wall_time_s", "particle_steps_per_s", "peak_rss_mb",
+                "binding_dt_limit", "status"):
+        assert key in run
+    assert run["status"] == "done" and run["simulated_time_s"] == 0.02
+    with h5py.File(out / "result.h5", "r") as f:
+        root = f["VTKHDF"]
+        assert root.attrs["Type"] in (b"PolyData", "PolyData")
+        assert root["Steps"].attrs["NSteps"] == 3  # t = 0, 0.01, 0.02
+        for name in ("velocity", "pressure", "density", "material_id", "kind"):
+            assert name in root["PointData"]
+        for group in ("Vertices", "Lines", "Polygons", "Strips"):
+            assert group in root
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert header[:8] == ["time", "dt", "total_mass", "momentum_x", "momentum_y", "momentum_z", "kinetic_energy",
+                          "internal_energy"]
+
+
+def test_invalid_spec_exits_2_naming_the_field(tmp_path):
+    proc = _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(tmp_path / "r"), "--set",
+                   "particle_spacing=-1")
+    assert proc.returncode == 2
+    assert "particle_spacing" in proc.stderr and "greater than 0" in proc.stderr
+
+
+def test_unstable_run_exits_3_with_a_named_reason(tmp_path):
+    # A body thrown out of its small escape box leaves the domain: named reason "escaped", files kept.
+    spec = {"particle_spacing": 0.01, "end_time": 0.5, "output_interval": 0.1, "gravity": 0.0,
+            "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
+            "bodies": [{"lower": [0, 0], "upper": [0.05, 0.05], "velocity": [2.0, 0.0]}],
+            "domain": {"lower": [-0.1, -0.1], "upper": [0.2, 0.2]}}
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(spec))
+    proc = _jetsph("run", str(path), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 3, proc.stderr
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    assert metrics["run"]["reason"].startswith("escaped")
+    assert (tmp_path / "r" / "result.h5").exists()
+
+
+def test_resume_continues_to_the_end(tmp_path):
+    out = tmp_path / "r"
+    assert _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(out), "--set", "end_time=0.02",
+                   "--set", "output_interval=0.01").returncode == 0
+    spec = json.loads((out / "spec.json").read_text())
+    spec["end_time"] = 0.03
+    (out / "spec.json").write_text(json.dumps(spec))
+    proc = _jetsph("run", "--resume", str(out))
+    assert proc.returncode == 0, proc.stderr
+    with h5py.File(out / "result.h5", "r") as f:
+        times = f["VTKHDF"]["Steps"]["Values"][:]
+    assert list(times.round(6)) == [0.0, 0.01, 0.02, 0.03]
+
+
+def test_schema_and_examples_commands(tmp_path):
+    schema = json.loads(_jetsph("schema").stdout)
+    assert "$defs" in schema or "properties" in schema
+    names = _jetsph("examples").stdout.split()
+    assert names == list_examples() and "tiny_tank_2d" in names
+    target = tmp_path / "x.toml"
+    assert _jetsph("examples", "tiny_tank_2d", "--write", str(target)).returncode == 0
+    assert target.read_text() == example_path("tiny_tank_2d").read_text()

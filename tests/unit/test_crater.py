@@ -1,0 +1,37 @@
+"""Crater metric definitions (engine/analysis/crater.py) on a hand-made 2D half model (dx = 1)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.analysis.crater import crater_geometry, removed_mask, stress_invariants
+
+
+def _lattice(nx=6, nz=5):
+    x, z = np.meshgrid((np.arange(nx) + 0.5), -(np.arange(nz) + 0.5), indexing="ij")
+    return np.column_stack([x.ravel(), np.zeros(x.size), z.ravel()])
+
+
+def test_removed_needs_failure_and_displacement():
+    pos0 = np.zeros((3, 3))
+    pos = np.array([[0.6, 0, 0], [0.6, 0, 0], [0.4, 0, 0]])
+    failed = np.array([1, 0, 1])
+    assert list(removed_mask(pos, pos0, failed, 1.0)) == [True, False, False]
+
+
+def test_columnar_crater_geometry():
+    pos0 = _lattice()
+    removed = (pos0[:, 0] < 1.0) & (pos0[:, 2] > -3.0)  # axis column, 3 cells deep
+    removed |= (pos0[:, 0] < 2.0) & (pos0[:, 2] > -1.0)  # and the second cell of the top layer
+    g = crater_geometry(pos0, removed, 1.0, 2)
+    assert g["depth_m"] == 3.0
+    assert g["entrance_diameter_m"] == 4.0  # 2 x outer edge of the top-layer cell at r = 1.5
+    assert g["volume"] == 2.0 * 4  # four half-model cells, mirrored
+    assert list(g["profile_depth_m"][:3]) == [3.0, 1.0, 0.0]
+
+
+def test_stress_invariants():
+    sdev = np.array([[0, 0, 0, 0, 2.0e6, 0]])  # pure shear s_xz = 2 MPa under p = 1 MPa
+    vm, s1 = stress_invariants(np.array([1.0e6]), sdev)
+    assert vm[0] == pytest.approx(np.sqrt(3.0) * 2.0e6)
+    assert s1[0] == pytest.approx(1.0e6)  # principal values -1 +/- 2 MPa

@@ -1,0 +1,99 @@
+"""The three failure criteria (paper 000 §3.3; paper 003 §3.1) on hand-made particle states.
+
+Each case sets one particle just below and one just above the threshold (exact comparisons: the
+criteria are `value >= threshold`), then checks the flag, the failure time, the dropped deviatoric
+stress and that a failed particle stays failed.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from engine.particles.fields import DYNAMIC, WALL
+from engine.particles.materials import FAILURE, FAILURE_THRESHOLD, build_material_table
+from engine.particles.particle_set import allocate, field_view, set_field
+from engine.physics.failure import CRITERIA, apply_failure_pointwise
+from engine.spec.models import FailureSpec
+from engine.spec.presets import preset
+
+
+def _table(criterion: str, threshold: float):
+    rock = preset("kimachi_sandstone", failure={"criterion": criterion, "threshold": threshold})
+    return build_material_table({"rock": rock}, 1.0).table
+
+
+def _particles(n: int = 2):
+    real, ints = allocate(n)
+    set_field(real, ints, "kind", np.full(n, DYNAMIC))
+    set_field(real, ints, "deviatoric_stress", np.full((n, 6), 1.0e6))
+    return real, ints
+
+
+def _failed(real, ints, n=2):
+    return field_view(real, ints, "failed", n)
+
+
+def test_material_row_carries_the_criterion():
+    table = _table("travel_distance", 2.0e-4)
+    assert table[0, FAILURE] == CRITERIA["travel_distance"]
+    assert table[0, FAILURE_THRESHOLD] == 2.0e-4
+
+
+def test_critical_strain():
+    real, ints = _particles()
+    set_field(real, ints, "strain", np.array([0.0039, 0.0041]))
+    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 1.5e-6) == 1
+    assert list(_failed(real, ints)) == [0, 1]
+    assert field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
+    assert field_view(real, ints, "failure_time", 2)[0] == -1.0
+    assert np.all(field_view(real, ints, "deviatoric_stress", 2)[1] == 0.0)
+    assert np.all(field_view(real, ints, "deviatoric_stress", 2)[0] == 1.0e6)
+    set_field(real, ints, "strain", np.array([0.0, 0.0]))  # irreversible: no healing, time kept
+    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 9.0) == 0
+    assert list(_failed(real, ints)) == [0, 1] and field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
+
+
+def test_travel_distance():
+    real, ints = _particles()
+    set_field(real, ints, "initial_position", np.zeros((2, 3)))
+    set_field(real, ints, "position", np.array([[0.6e-4, 0.0, -0.7e-4], [0.6e-4, 0.0, -0.9e-4]]))
+    # distances 0.922e-4 and 1.082e-4 m against 1e-4 m
+    apply_failure_pointwise(real, ints, 2, _table("travel_distance", 1.0e-4), 0.0)
+    assert list(_failed(real, ints)) == [0, 1]
+
+
+def test_max_principal_stress_is_tension_positive():
+    real, ints = _particles()
+    set_field(real, ints, "deviatoric_stress", np.zeros((2, 6)))
+    # particle 0: pure shear s_xz = 3 MPa (principal +3, -3 MPa) under 0.5 MPa pressure -> max 2.5 MPa
+    # particle 1: same shear with 0.5 MPa tension (p = -0.5 MPa) -> max principal 3.5 MPa
+    sdev = np.zeros((2, 6))
+    sdev[:, 4] = 3.0e6
+    set_field(real, ints, "deviatoric_stress", sdev)
+    set_field(real, ints, "pressure", np.array([0.5e6, -0.5e6]))
+    apply_failure_pointwise(real, ints, 2, _table("max_principal_stress", 3.0e6), 0.0)
+    assert list(_failed(real, ints)) == [0, 1]
+
+
+def test_compression_never_fails_by_tension():
+    real, ints = _particles(1)
+    set_field(real, ints, "deviatoric_stress", np.zeros((1, 6)))
+    set_field(real, ints, "pressure", np.array([500.0e6]))  # 500 MPa compression
+    apply_failure_pointwise(real, ints, 1, _table("max_principal_stress", 3.0e6), 0.0)
+    assert _failed(real, ints, 1)[0] == 0
+
+
+def test_none_and_walls_never_fail():
+    real, ints = _particles()
+    set_field(real, ints, "strain", np.array([10.0, 10.0]))
+    assert apply_failure_pointwise(real, ints, 2, _table("none", 0.0), 0.0) == 0
+    set_field(real, ints, "kind", np.array([WALL, WALL]))
+    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 0.0) == 0
+
+
+def test_failure_spec_validation():
+    with pytest.raises(ValidationError, match="threshold"):
+        FailureSpec(criterion="critical_strain", threshold=0.0)
+    with pytest.raises(ValidationError):
+        FailureSpec(criterion="shear", threshold=1.0)

@@ -1,0 +1,52 @@
+"""Spec contract: frozen, unknown fields rejected with the field named, overrides, schema export."""
+import pytest
+from pydantic import ValidationError
+
+from engine.spec import apply_overrides, format_validation_error, json_schema, parse_spec
+
+BASE = {"particle_spacing": 0.01, "end_time": 0.1, "output_interval": 0.01,
+        "bodies": [{"lower": [0.0, 0.0], "upper": [0.1, 0.1]}]}
+
+
+def _fields(data):
+    with pytest.raises(ValidationError) as info:
+        parse_spec(data)
+    return {e["field"]: e["reason"] for e in format_validation_error(info.value)}
+
+
+def test_defaults_fill_in_and_spec_is_frozen():
+    spec = parse_spec(BASE)
+    assert spec.scenario == "custom" and spec.dimension == 2 and spec.materials["water"].density == 1000.0
+    with pytest.raises(ValidationError):
+        spec.end_time = 1.0
+
+
+@pytest.mark.parametrize("change, field", [
+    ({"bogus": 1}, "bogus"),
+    ({"particle_spacing": -1.0}, "particle_spacing"),
+    ({"numerics": {"cfl": 2.0}}, "numerics.cfl"),
+    ({"materials": {"rock": {"model": "elastic", "poisson_ratio": 0.5}}}, "materials.rock.elastic.poisson_ratio"),
+])
+def test_bad_fields_are_named(change, field):
+    assert field in _fields({**BASE, **change})
+
+
+def test_cross_field_errors_name_the_field():
+    reasons = " ".join(_fields({**BASE, "bodies": [{"material": "lava", "lower": [0, 0], "upper": [1, 1]}]}).values())
+    assert "bodies.0.material" in reasons
+    reasons = " ".join(_fields({**BASE, "bodies": [{"lower": [0, 0, 0], "upper": [1, 1]}]}).values())
+    assert "bodies.0.lower" in reasons
+
+
+def test_overrides_use_dotted_paths_and_json_values():
+    data = apply_overrides(BASE, ["end_time=0.5", "bodies.0.material=\"water\"", "numerics.kernel=wendland_c2"])
+    spec = parse_spec(data)
+    assert spec.end_time == 0.5 and spec.numerics.kernel == "wendland_c2"
+    assert BASE["end_time"] == 0.1  # the input is not mutated
+
+
+def test_schema_documents_units():
+    schema = json_schema()
+    props = schema["properties"] if "properties" in schema else schema["$defs"]["CustomSpec"]["properties"]
+    assert "[m]" in props["particle_spacing"]["description"]
+    assert "[s]" in props["end_time"]["description"]
