@@ -43,3 +43,8 @@ inline = numba.njit(cache=True, inline="always", fastmath=False, nogil=True)
 # Serial drivers (the step loop) that call the parallel kernels.
 serial = numba.njit(cache=True, nogil=True)
 prange = numba.prange
+
+
+def thread_count() -> int:
+    """Threads the parallel kernels use (NUMBA_NUM_THREADS)."""
+    return numba.get_num_threads()

@@ -45,11 +45,10 @@ def case_spec(case: str):
 
 def measure(case: str, steps: int | None) -> dict:
     """Run one case in this process and return its figures."""
+    from engine._jit import thread_count
     from engine.integrate.simulation import Simulation
     from engine.runner import peak_memory_mb
     from engine.scenarios import build
-
-    import numba
 
     sim = Simulation(build(case_spec(case)))
     sim.initialise()
@@ -63,7 +62,7 @@ def measure(case: str, steps: int | None) -> dict:
     wall = time.perf_counter() - started
     n = sim.state.n
     taken = sim.steps - steps0
-    out = {"case": case, "particles": n, "steps": taken, "threads": numba.get_num_threads(),
+    out = {"case": case, "particles": n, "steps": taken, "threads": thread_count(),
            "particle_steps_per_s": n * taken / wall, "pair_interactions_per_s": (sim.pairs - pairs0) / wall,
            "pairs_per_particle": (sim.pairs - pairs0) / max(n * taken, 1), "peak_rss_mb": peak_memory_mb(),
            "wall_s": wall, "simulated_s": sim.time - t0}

@@ -16,6 +16,7 @@ from typing import Callable
 import numpy as np
 
 from engine import errors
+from engine._jit import thread_count
 from engine.analysis.metrics import scenario_metrics
 from engine.integrate.simulation import Simulation
 from engine.io.files import read_csv_rows, write_csv, write_json
@@ -152,7 +153,7 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
             "particle_steps_per_s": state.n * sim.steps / wall if wall > 0 else 0.0,
             "pair_interactions": sim.pairs, "peak_rss_mb": peak_memory_mb(),
             "binding_dt_limit": sim.binding_limit, "last_dt_s": float(sim.clock[1]),
-            "threads": int(os.environ.get("NUMBA_NUM_THREADS", os.cpu_count() or 1)),
+            "threads": thread_count(),
         },
         "resolved": state.resolved,
         "scenario": scenario_metrics(spec, sim, outputs.rows, outputs.columns, out_dir),

@@ -12,7 +12,7 @@ from engine.spec.models import ScenarioBase
 BUILDERS: dict[str, str] = {"custom": "engine.scenarios.custom:build_custom",
                             "waterjet": "engine.scenarios.waterjet:build_waterjet"}
 ESTIMATORS: dict[str, str] = {"custom": "engine.scenarios.estimate:estimate_custom",
-                              "waterjet": "engine.scenarios.waterjet:estimate_waterjet"}
+                              "waterjet": "engine.scenarios.estimate:estimate_waterjet"}
 
 
 def _resolve(target: str):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from engine.spec.models import BoxBody, CustomSpec, Tank
+from engine.spec.models import BoxBody, CustomSpec, Tank, WaterjetSpec
 
 
 def _lattice_count(spec: CustomSpec, lower, upper) -> int:
@@ -32,3 +32,18 @@ def estimate_custom(spec: CustomSpec) -> int:
         else:
             total += _lattice_count(spec, spec.vector(wall.lower, "l"), spec.vector(wall.upper, "u"))
     return total
+
+
+def estimate_waterjet(spec: WaterjetSpec) -> int:
+    """Upper bound of the particles a waterjet run holds: rock and walls, and the jet cross-section times
+    the layers of buffer (at most 4 kernel supports), column and released flow."""
+    dx, dim = spec.particle_spacing, spec.dimension
+    radius = 0.5 * spec.nozzle_diameter
+    per_layer = math.ceil(radius / dx) if dim == 2 else math.ceil(math.pi * radius ** 2 / 4 / dx ** 2) + 1
+    cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
+    rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
+    solid = cols * rows * (cols if dim == 3 else 1)
+    support = 2.0 * spec.numerics.smoothing_ratio * dx  # kernel support radius 2h
+    stop = min(spec.jet_duration or spec.end_time, spec.end_time)
+    layers = (spec.standoff + 4.0 * support) / dx + stop * spec.resolved_jet_velocity / dx + 2
+    return int(solid + layers * per_layer)

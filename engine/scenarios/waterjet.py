@@ -14,7 +14,6 @@ import math
 
 import numpy as np
 
-from engine.boundaries.inflow import advance_inflow  # noqa: F401  (documented partner of the buffer)
 from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, WALL
 from engine.particles.materials import build_material_table
 from engine.scenarios import geometry as geo
@@ -39,7 +38,7 @@ def _jet_points(spec: WaterjetSpec, z_lo: float, z_hi: float) -> np.ndarray:
 
 def jet_geometry(spec: WaterjetSpec) -> dict:
     """Derived jet numbers: speed, buffer length, flow particles per second, jet stop time."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx = spec.particle_spacing
     v = spec.resolved_jet_velocity
     support = SUPPORT * spec.numerics.smoothing_ratio * dx
     buffer = math.ceil(BUFFER_SUPPORTS * support / dx) * dx  # a whole number of layers keeps the lattice
@@ -108,14 +107,3 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     state.geometry = state.geometry._replace(probes=np.concatenate([state.geometry.probes, probe]))
     state.probe_names = [*state.probe_names, "impact"]
     return state
-
-
-def estimate_waterjet(spec: WaterjetSpec) -> int:
-    """Most particles the run holds (rock, walls, buffer, column and every released jet particle)."""
-    dx, dim = spec.particle_spacing, spec.dimension
-    jet = jet_geometry(spec)
-    cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
-    rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
-    solid = cols * rows * (cols if dim == 3 else 1)
-    layers = (spec.standoff + jet["buffer"]) / dx + jet["stop"] * jet["velocity"] / dx
-    return int(solid + layers * jet["per_layer"])

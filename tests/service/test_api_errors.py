@@ -20,8 +20,7 @@ BAD_SPECS = [  # (change to the tiny example, a field the 422 must name), by wha
     pytest.param({"particle_spacing": 0.0001}, "particle_spacing", id="over-particle-cap"),  # cap 50 000
     pytest.param({"bodies": []}, "bodies", id="no-bodies"),
     pytest.param({"gravity": "strong"}, "gravity", id="wrong-type"),
-    pytest.param({"scenario": "volcano"}, "scenario", id="unknown-scenario", marks=pytest.mark.xfail(
-        strict=True, reason="engine.spec.format_validation_error reports an unknown union tag as (root)")),
+    pytest.param({"scenario": "volcano"}, "scenario", id="unknown-scenario"),
 ]
 
 

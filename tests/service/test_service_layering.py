@@ -5,7 +5,6 @@ from __future__ import annotations
 import subprocess
 import sys
 
-import pytest
 
 from tests.conftest import ROOT
 
@@ -34,9 +33,6 @@ def _modules(code: str) -> str:
                           timeout=120).stdout.strip()
 
 
-@pytest.mark.xfail(strict=True, reason="engine.scenarios (for estimate_particle_count) imports numba through "
-                   "engine.scenarios.custom -> state -> integrate; the lead moves the estimator to a numba-free "
-                   "module, then this marker goes")
 def test_service_never_imports_numba():
     assert _modules(SERVICE) == "[]"
 
