@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 EXIT_INVALID = 2
-FORWARDED = {"serve": "service.cli", "worker": "jobs.cli"}
+FORWARDED = {"serve": "service.cli", "worker": "jobs.cli", "sweep": "jobs.sweep_cli"}
 
 
 def _parser() -> argparse.ArgumentParser:

@@ -17,6 +17,8 @@ def parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="jetsph worker", description="Run queued jetsph jobs from the data dir.")
     p.add_argument("--data-dir", type=Path, help="job database and folders (JETSPH_DATA_DIR)")
     p.add_argument("--workers", type=int, help="jobs run at once (JETSPH_WORKERS)")
+    p.add_argument("--dask", dest="dask_scheduler", metavar="tcp://HOST:PORT", help="be a compute-only Dask "
+                   "worker of this scheduler, running --workers jobs at once (JETSPH_DASK_SCHEDULER)")
     return p
 
 
@@ -32,6 +34,9 @@ def main(argv: list[str]) -> int:
         print("jetsph worker: --workers must be at least 1", file=sys.stderr)
         return 2
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    if settings.dask_scheduler:
+        from jobs.dask_executor import run_dask_worker
+        return run_dask_worker(settings.dask_scheduler, settings.workers, threads_per_job=settings.threads_per_job)
     done = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: done.set())

@@ -28,6 +28,10 @@ class WorkerSettings(BaseSettings):
     cancel_grace_s: float = Field(3.0, gt=0, le=600, description="Time a stopping child gets to write what "
                                   "it has before it is killed [s].")
     render: bool = Field(True, description="Render images/*.png for each job.")
+    dask_scheduler: str | None = Field(None, description="Address of a Dask scheduler (tcp://host:port) to run "
+                                       "jobs on instead of local child processes (see jobs/dask_executor.py).")
+    shared_jobs_dir: Path | None = Field(None, description="Folder of the job folders when it is not "
+                                         "data_dir/jobs, e.g. a shared mount every Dask worker sees at this path.")
 
     @property
     def db_path(self) -> Path:
@@ -37,7 +41,7 @@ class WorkerSettings(BaseSettings):
     @property
     def jobs_dir(self) -> Path:
         """The folder holding one folder per job."""
-        return self.data_dir / "jobs"
+        return self.shared_jobs_dir if self.shared_jobs_dir is not None else self.data_dir / "jobs"
 
     @property
     def job_threads(self) -> int:

@@ -41,8 +41,8 @@ class Supervisor:
     @classmethod
     def from_settings(cls, settings: WorkerSettings) -> Supervisor:
         """A supervisor over the settings' data dir with the local child-process executor."""
-        return cls(JobQueue(settings.db_path), JobStore(settings.jobs_dir),
-                   LocalExecutor(settings.numba_cache_dir), settings)
+        from jobs.dask_executor import executor_from_settings  # Dask when settings.dask_scheduler is set
+        return cls(JobQueue(settings.db_path), JobStore(settings.jobs_dir), executor_from_settings(settings), settings)
 
     @property
     def busy(self) -> int:

@@ -17,7 +17,7 @@ from service import openapi, problems
 from service.config import Settings
 from service.deps import require_api_key
 from service.limits import BodyLimit
-from service.routes import catalogue, events, health, jobs, results
+from service.routes import catalogue, events, health, jobs, results, sweeps
 from service.web import WebMount
 
 DESCRIPTION = ("Submit water-jet rock-breaking scenarios, follow their progress and fetch metrics, images "
@@ -46,7 +46,7 @@ def create_app(settings: Settings | None = None, *, run_workers: bool = False) -
     problems.install(app)
     openapi.install(app)
     v1 = APIRouter(prefix="/v1", dependencies=[Depends(require_api_key)] if settings.api_key else [])
-    for module in (jobs, events, results, catalogue):
+    for module in (jobs, events, results, catalogue, sweeps):
         v1.include_router(module.router)
     app.include_router(v1)
     app.include_router(health.router)

@@ -20,6 +20,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--data-dir", type=Path, help="job database and folders (JETSPH_DATA_DIR)")
     p.add_argument("--workers", type=int, help="jobs run at once in this process's workers; 0 for none, "
                                                "e.g. with a separate `jetsph worker` (JETSPH_WORKERS)")
+    p.add_argument("--dask", dest="dask_scheduler", metavar="tcp://HOST:PORT", help="run jobs on this Dask "
+                   "scheduler's workers; --workers is then the jobs in flight at once (JETSPH_DASK_SCHEDULER)")
     return p
 
 

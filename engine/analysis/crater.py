@@ -105,4 +105,24 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "max_principal_stress_intact_pa": float(principal[intact].max()) if intact.any() else 0.0,
         "counts_are_for": "the simulated half (2D) / quarter (3D) model; lengths, volume and ratio for the full jet",
         "removal_rule": f"failed and displaced > {REMOVAL_DISPLACEMENT} dx from the initial position",
+        "saturation": _saturation_facts(sim, rock, intact),
     }
+
+
+def _saturation_facts(sim, rock: np.ndarray, intact: np.ndarray) -> dict:
+    """Pore-water facts of the final state (paper 000 §2.3, §3.2): the builder's placement facts (pattern,
+    porosity, pore-water particle count and mass) plus the mean pore pressure of intact rock particles that
+    still have pore-water neighbours, the mean pressure of the pore-water particles, how many of them left
+    the block (z > 0) and the largest principal effective stress of intact rock."""
+    from engine.particles.fields import PORE_WATER
+    facts = dict(sim.state.resolved.get("saturation", {"state": "dry"}))
+    kind = sim.field("kind")
+    pore = (sim.field("phase") == PORE_WATER) & (kind == DYNAMIC)
+    p_rock = sim.field("pore_pressure")[rock][intact]
+    wet = p_rock != 0.0
+    facts["mean_pore_pressure_pa"] = float(p_rock[wet].mean()) if wet.any() else 0.0
+    facts["mean_pore_water_pressure_pa"] = float(sim.field("pressure")[pore].mean()) if pore.any() else 0.0
+    facts["pore_water_released"] = int((sim.field("position")[pore][:, 2] > 0.0).sum()) if pore.any() else 0
+    seff = sim.field("effective_principal_stress")[rock][intact]
+    facts["max_effective_principal_stress_intact_pa"] = float(seff.max()) if len(seff) else 0.0
+    return facts

@@ -9,24 +9,34 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine._jit import parallel_kernel, prange
+from engine._jit import inline, parallel_kernel, prange
 from engine.particles import materials as M
-from engine.particles.fields import DYNAMIC, KIND, MAT, POS, PRES, RHO, VBC, VEL, WALL
+from engine.particles.fields import DYNAMIC, KIND, MASS, MAT, POS, PRES, RHO, VBC, VEL, WALL
 from engine.sph.kernels import kernel_value
 from engine.sph.neighbours import neighbour_rows
-from engine.sph.rates import density_in_eos
+from engine.physics import eos
+
+
+@inline
+def density_in_eos(p, row):
+    """The density a pressure p gives in a material's EOS [kg/m^3]."""
+    if row[M.EOS] == eos.TAIT:
+        return eos.tait_density(p, row[M.RHO0], row[M.STIFF], row[M.GAMMA])
+    return eos.hooke_density(p, row[M.RHO0], row[M.STIFF])
 
 
 @parallel_kernel
 def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
-    """Pressure, display density and viscous velocity of every wall particle in [0, n)."""
+    """Pressure, viscous velocity, and the density and mass (EOS of the most weighted neighbour) of every
+    wall particle in [0, n)."""
     for w in prange(n):
         if ints[KIND, w] != WALL:
             continue
         ranges = np.empty((2, 25), dtype=np.int64)
         xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
         n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
-        w_sum = p_sum = rho_sum = 0.0
+        w_sum = p_sum = w_best = 0.0
+        mat = ints[MAT, w]
         vx = vy = vz = 0.0
         for rr in range(n_ranges):
             for f in range(ranges[0, rr], ranges[1, rr]):
@@ -40,17 +50,19 @@ def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
                 w_sum += wgt
                 # gravity (0, 0, -g) . r_wf
                 p_sum += (real[PRES, f] - prm.gravity * dz * real[RHO, f]) * wgt
-                rho_sum += density_in_eos(0.0, table[ints[MAT, f]]) * wgt
+                if wgt > w_best:  # the wall takes the EOS of its most weighted neighbour
+                    w_best, mat = wgt, ints[MAT, f]
                 vx += real[VEL, f] * wgt
                 vy += real[VEL + 1, f] * wgt
                 vz += real[VEL + 2, f] * wgt
         if w_sum > 0.0:
             real[PRES, w] = max(p_sum / w_sum, 0.0)  # a wall pushes, never pulls fluid (no tension)
-            real[RHO, w] = rho_sum / w_sum
+            real[RHO, w] = density_in_eos(real[PRES, w], table[mat])
             real[VBC, w] = -vx / w_sum
             real[VBC + 1, w] = -vy / w_sum
             real[VBC + 2, w] = -vz / w_sum
         else:
             real[PRES, w] = 0.0
-            real[RHO, w] = table[ints[MAT, w], M.RHO0]
+            real[RHO, w] = table[mat, M.RHO0]
             real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0
+        real[MASS, w] = real[RHO, w] * prm.particle_volume

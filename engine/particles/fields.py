@@ -45,6 +45,10 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("temperature", 1, np.float64, "K", True),
     FieldDef("initial_position", 3, np.float64, "m", True),
     FieldDef("failure_time", 1, np.float64, "s", True),  # -1 while intact
+    # pore pressure of a rock particle: Shepard mean of its pore-water neighbours' pressure (0 without any)
+    FieldDef("pore_pressure", 1, np.float64, "Pa", True),
+    # largest principal EFFECTIVE stress sigma' = sigma + p_pore I of a solid (tension positive)
+    FieldDef("effective_principal_stress", 1, np.float64, "Pa", True),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
     FieldDef("material_id", 1, np.int32, "-", True),
@@ -63,6 +67,8 @@ INFLOW = 2  # nozzle buffer particle: moves at the prescribed jet velocity until
 # ghost_plane >= 0; every other particle has ghost_plane = -1.
 NO_SLIP = 0
 FREE_SLIP = 1
+# phase labels
+PORE_WATER = 1  # water placed in the rock's pores (paper 000 §3.2); keeps the label once released
 
 
 def _rows() -> tuple[dict[str, int], int, int]:
@@ -99,6 +105,8 @@ DENERGY = ROW["internal_energy_rate"]
 TEMP = ROW["temperature"]
 POS0 = ROW["initial_position"]
 TFAIL = ROW["failure_time"]
+PPORE = ROW["pore_pressure"]
+SEFF = ROW["effective_principal_stress"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
 MAT = ROW["material_id"]

@@ -2,8 +2,14 @@
 
 - CRITICAL_STRAIN: the accumulated equivalent strain reaches the critical strain;
 - TRAVEL_DISTANCE: the distance from the initial position reaches the critical travel distance;
-- MAX_PRINCIPAL: the largest principal total stress (tension positive) reaches the tensile strength
-  (first strength theory).
+- MAX_PRINCIPAL: the largest principal EFFECTIVE stress (tension positive) reaches the tensile strength
+  (first strength theory). Effective stress (Terzaghi), tension positive: sigma' = sigma + p_pore I with
+  sigma = -P I + s the total stress of the rock particle and p_pore >= 0 its pore pressure (field
+  pore_pressure, Shepard mean of its pore-water neighbours; 0 for dry rock, where sigma' = sigma). Pore
+  pressure lowers the compressive effective stress that holds the rock together (paper 000 §4.2).
+The strain and travel criteria are kinematic: the pore pressure reaches them through the eq. 16 force in
+the rock momentum equation (engine.sph.rates). Every intact solid's largest principal effective stress is
+stored in the field effective_principal_stress (written to result.h5).
 Failure is irreversible: the particle keeps its mass, loses its deviatoric stress and, through the EOS
 pass, its tensile strength, and its failure time is recorded.
 """
@@ -15,7 +21,8 @@ import numpy as np
 
 from engine._jit import parallel_kernel, prange
 from engine.particles import materials as M
-from engine.particles.fields import DYNAMIC, FAILED, GPLANE, KIND, MAT, POS, POS0, PRES, SDEV, STRAIN, TFAIL
+from engine.particles.fields import (DYNAMIC, FAILED, GPLANE, KIND, MAT, POS, POS0, PPORE, PRES, SDEV, SEFF,
+                                     STRAIN, TFAIL)
 from engine.physics.elasticity import full_tensor, symmetric_eigen
 
 NONE = 0
@@ -34,6 +41,16 @@ def apply_failure_pointwise(real, ints, n, table, time):
         if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0 or ints[FAILED, i] != 0:
             continue
         row = table[ints[MAT, i]]
+        if row[M.IS_SOLID] == 0.0:
+            continue
+        sigma = np.empty((3, 3))
+        values = np.empty(3)
+        vectors = np.empty((3, 3))
+        full_tensor(real[SDEV:SDEV + 6, i], sigma)
+        for a in range(3):
+            sigma[a, a] += real[PPORE, i] - real[PRES, i]  # sigma' = -P I + s + p_pore I
+        symmetric_eigen(sigma, values, vectors)
+        real[SEFF, i] = values.max()
         criterion = int(row[M.FAILURE])
         if criterion == NONE:
             continue
@@ -47,14 +64,7 @@ def apply_failure_pointwise(real, ints, n, table, time):
                 d2 += (real[POS + a, i] - real[POS0 + a, i]) ** 2
             failed = math.sqrt(d2) >= threshold
         else:
-            sigma = np.empty((3, 3))
-            values = np.empty(3)
-            vectors = np.empty((3, 3))
-            full_tensor(real[SDEV:SDEV + 6, i], sigma)
-            for a in range(3):
-                sigma[a, a] -= real[PRES, i]
-            symmetric_eigen(sigma, values, vectors)
-            failed = values.max() >= threshold
+            failed = real[SEFF, i] >= threshold
         if failed:
             ints[FAILED, i] = 1
             real[TFAIL, i] = time

@@ -43,6 +43,8 @@ def estimate_waterjet(spec: WaterjetSpec) -> int:
     cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
     rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
     solid = cols * rows * (cols if dim == 3 else 1)
+    if spec.saturation.state == "saturated":  # pore water: at most one particle per rock lattice cell
+        solid *= 2
     support = 2.0 * spec.numerics.smoothing_ratio * dx  # kernel support radius 2h
     stop = min(spec.jet_duration or spec.end_time, spec.end_time)
     layers = (spec.standoff + 4.0 * support) / dx + stop * spec.resolved_jet_velocity / dx + 2

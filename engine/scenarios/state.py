@@ -28,6 +28,8 @@ class ParticleBlock:
     velocity: tuple[float, float, float] = (0.0, 0.0, 0.0)  # [m/s]
     density: np.ndarray | None = None  # (n,) [kg/m^3]; None: the material's rho0
     wall_condition: int = 0
+    mass: np.ndarray | float | None = None  # [kg] (per unit thickness in 2D); None: density x dx^dim
+    phase: int = 0  # phase label (fields.PORE_WATER for pore water)
 
 
 @dataclass
@@ -103,7 +105,9 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         set_field(real, ints, "initial_position", b.points, start)
         set_field(real, ints, "velocity", np.tile(b.velocity, (count, 1)), start)
         set_field(real, ints, "density", rho, start)
-        set_field(real, ints, "mass", rho * prm.particle_volume, start)
+        mass = rho * prm.particle_volume if b.mass is None else np.broadcast_to(b.mass, (count,))
+        set_field(real, ints, "mass", mass, start)
+        set_field(real, ints, "phase", np.full(count, b.phase), start)
         set_field(real, ints, "material_id", np.full(count, b.material_id), start)
         set_field(real, ints, "kind", np.full(count, b.kind), start)
         set_field(real, ints, "wall_condition", np.full(count, b.wall_condition), start)

@@ -14,9 +14,11 @@ import math
 
 import numpy as np
 
-from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, WALL
+from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, PORE_WATER, WALL
+from engine.particles import materials as M
 from engine.particles.materials import build_material_table
 from engine.scenarios import geometry as geo
+from engine.physics import eos
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
 from engine.spec.models import FluidMaterial, WaterjetSpec
 from engine.sph.kernels import SUPPORT
@@ -34,6 +36,39 @@ def _jet_points(spec: WaterjetSpec, z_lo: float, z_hi: float) -> np.ndarray:
     dx, dim, r = spec.particle_spacing, spec.dimension, 0.5 * spec.nozzle_diameter
     pts = geo.lattice_box((0.0, 0.0, z_lo), (r, r, z_hi), dx, dim)
     return pts[_in_disc(pts, r, dim)]
+
+
+def pore_points(spec: WaterjetSpec) -> np.ndarray:
+    """Pore-water sites of a saturated block (paper 000 §3.2, Fig. 2); (0, 3) for dry rock.
+
+    The rock lattice sits at cell centres ((k + 1/2) dx); a pore site is the centre of each cube of 8
+    (3D: body-centred cubic) or square of 4 (2D) rock particles, at whole multiples of dx, strictly inside
+    the block: 0.87 dx (3D) / 0.71 dx (2D) from its rock corners. Sites on the symmetry planes x = 0 (y = 0)
+    are kept (leaving them out opens a water-free slot on the jet axis that pushes the rock towards it):
+    such a particle coincides with its own ghost, whose pair the rate loop skips, and carries half the
+    mass per plane it lies on (pore_mass_factors), its ghost the other half. 'checkered' keeps the sites
+    whose index sum is even (half of them)."""
+    sat = spec.saturation
+    if sat.state == "dry":
+        return np.empty((0, 3))
+    dx, dim = spec.particle_spacing, spec.dimension
+    half, depth = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth
+    pts = geo.lattice_box((-0.5 * dx, -0.5 * dx, -depth + 0.5 * dx),
+                          (half - 0.5 * dx, half - 0.5 * dx, -0.5 * dx), dx, dim)
+    if sat.pattern == "checkered":
+        idx = np.rint(pts / dx).astype(np.int64)
+        parity = idx[:, 0] + idx[:, 2] + (idx[:, 1] if dim == 3 else 0)
+        pts = pts[parity % 2 == 0]
+    return pts
+
+
+def pore_mass_factors(points: np.ndarray, dx: float, dimension: int) -> np.ndarray:
+    """1 for a pore site off the symmetry planes, 1/2 per plane (x = 0, and y = 0 in 3D) it lies on."""
+    on = np.abs(points[:, 0]) < 1e-6 * dx
+    factor = np.where(on, 0.5, 1.0)
+    if dimension == 3:
+        factor *= np.where(np.abs(points[:, 1]) < 1e-6 * dx, 0.5, 1.0)
+    return factor
 
 
 def jet_geometry(spec: WaterjetSpec) -> dict:
@@ -77,6 +112,15 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     wall_pts = outer[~geo.inside_box(outer, (0.0, 0.0, -depth), (half, half, 0.0), dim)]
     blocks = [ParticleBlock(points=wall_pts, kind=WALL, material_id=r_id, wall_condition=NO_SLIP),
               ParticleBlock(points=rock_pts, kind=DYNAMIC, material_id=r_id)]
+    sat = spec.saturation
+    pores = pore_points(spec)
+    row_w = materials.table[w_id]
+    rho_pore = float(eos.tait_density(sat.initial_pore_pressure, row_w[M.RHO0], row_w[M.STIFF], row_w[M.GAMMA]))
+    pore_mass = sat.porosity * water.density * dx ** dim  # the water of one cell's pore space [kg (/m in 2D)]
+    pore_masses = pore_mass * pore_mass_factors(pores, dx, dim)
+    if len(pores):
+        blocks.append(ParticleBlock(points=pores, kind=DYNAMIC, material_id=w_id,
+                                    density=np.full(len(pores), rho_pore), mass=pore_masses, phase=PORE_WATER))
     buffer_pts = _jet_points(spec, spec.standoff, spec.standoff + jet["buffer"])
     velocity = (0.0, 0.0, -v)
     blocks.append(ParticleBlock(points=buffer_pts, kind=INFLOW, material_id=w_id, velocity=velocity))
@@ -100,6 +144,13 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
         "rock_particles": len(rock_pts), "repulsion_strength_m2_s2": repulsion[0],
         "repulsion_range_m": repulsion[1], "rock_failure": rock.failure.model_dump(),
         "model_fraction": "half (symmetry plane x=0)" if dim == 2 else "quarter (planes x=0, y=0)",
+        "saturation": {"state": sat.state, "pattern": sat.pattern if sat.state == "saturated" else None,
+                       "porosity": sat.porosity, "pore_water_particles": len(pores),
+                       "pore_particle_mass_kg": pore_mass if len(pores) else 0.0,
+                       "pore_water_mass_kg": float(pore_masses.sum()),
+                       "pore_water_mass_unit": "kg per m thickness (2D)" if dim == 2 else "kg",
+                       "water_volume_fraction": float(pore_masses.sum()) / (water.density * len(rock_pts) * dx ** dim),
+                       "initial_pore_pressure_pa": sat.initial_pore_pressure},
     }
     state = assemble(spec, blocks, materials, planes=planes, domain=_domain(spec, jet),
                      extra_capacity=released, repulsion=repulsion, resolved=resolved, inflow=inflow)

@@ -246,6 +246,32 @@ SCENARIO_MODELS: dict[str, type[ScenarioBase]] = {"custom": CustomSpec}
 """Every scenario kind by its `scenario` tag; later scenarios register here."""
 
 
+class SaturationSpec(Frozen):
+    """Pore water of the rock block (paper 000 §2.3, §3.2, Fig. 2).
+
+    Lives on the waterjet scenario, not on ElasticMaterial: placing pore water needs the rock block's lattice
+    cells and a second material (water), which the scenario builder owns; an ElasticMaterial is a pointwise
+    constitutive model that a custom body of any shape also uses.
+
+    'saturated' puts one ordinary-water particle (Tait EOS, the jet's water) at the centre of rock lattice
+    cells: 'bcc' at every cell (the body centre of each cube of 8 rock particles in 3D, of each square of 4
+    in 2D), 'checkered' at alternating cells (half as many). A pore particle carries the water mass of one
+    cell's pore space, m = porosity x rho_w x dx^dim, at density rho_w(initial_pore_pressure), i.e. volume
+    porosity x dx^dim: 'bcc' fills the porosity, 'checkered' half of it (partial saturation). Rock particles
+    keep their mass rho_rock dx^dim (rho_rock = the preset's bulk density).
+    """
+
+    state: Literal["dry", "saturated"] = Field("dry", description="'dry': no pore water; 'saturated': pore "
+                                               "water placed by `pattern`.")
+    pattern: Literal["bcc", "checkered"] = Field("bcc", description="Pore-water placement (paper 000 Fig. 2): "
+                                                 "'bcc' every lattice-cell centre, 'checkered' alternating cells.")
+    porosity: float = Field(0.2, gt=0, lt=1, description="Pore volume fraction n [-] setting the pore-water "
+                            "mass per cell. FLAG: paper 000 gives none; 0.2 is a literature-order value for "
+                            "Kimachi sandstone (to verify).")
+    initial_pore_pressure: float = Field(0.0, ge=0, description="Gauge pressure of the pore water at t = 0 "
+                                         "[Pa] (its density from the Tait EOS); rock starts unstressed.")
+
+
 class WaterjetSpec(ScenarioBase):
     """A continuous waterjet from a nozzle onto a rock block (paper 000 §3.4, dry rock).
 
@@ -294,6 +320,8 @@ class WaterjetSpec(ScenarioBase):
         "None: the initial particle spacing dx (q1 = 4, q2 = 2 fixed).")
     wall_layers: int = Field(3, ge=1, le=6, description="Layers of fixed wall particles under and beside "
                              "the rock [-] (3 covers the kernel support 2h at h = 1.3 dx).")
+    saturation: SaturationSpec = Field(default_factory=SaturationSpec, description="Pore water of the rock "
+                                       "(paper 000 §2.3, §3.2): dry, or saturated in the bcc/checkered pattern.")
 
     @property
     def resolved_jet_velocity(self) -> float:

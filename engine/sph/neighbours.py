@@ -100,11 +100,12 @@ def _counting_order(cells, n, grid, order, counts):
 
 @parallel_kernel
 def _permute(src, dst, order, n):
-    rows = src.shape[0]
-    for k in prange(n):
-        j = order[k]
-        for r in range(rows):
-            dst[r, k] = src[r, j]
+    block = 2048  # particles per work item, copied row by row (contiguous writes, near-contiguous reads)
+    for b in prange((n + block - 1) // block):
+        lo, hi = b * block, min(n, (b + 1) * block)
+        for r in range(src.shape[0]):
+            for k in range(lo, hi):
+                dst[r, k] = src[r, order[k]]
 
 
 @serial

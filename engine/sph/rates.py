@@ -11,8 +11,8 @@ One gather loop over neighbours serves water and solids (paper 000: "the same pa
 - delta-SPH density diffusion (Molteni & Colagrossi 2009) with the hydrostatic correction of Fourtakas
   et al. (2019), between particles of the same fluid;
 - the velocity gradient of solids, turned into the Jaumann stress rate (paper 000 eq. 15).
-Wall particles carry an extrapolated pressure (engine.boundaries.walls); a wall neighbour j of particle
-i takes i's material and the density that pressure gives in i's EOS.
+Wall particles carry an extrapolated pressure and the density and mass it gives in their neighbours'
+EOS (engine.boundaries.walls); a wall neighbour j of particle i takes i's material parameters.
 """
 from __future__ import annotations
 
@@ -23,21 +23,13 @@ import numpy as np
 from engine._jit import inline, parallel_kernel, prange
 from engine.particles import materials as M
 from engine.particles.fields import (ACC, DENERGY, DRHO, DSDEV, DSTRAIN, DYNAMIC, FAILED, GPLANE, KIND, MASS,
-                                     MAT, POS, PRES, RHO, SDEV, VBC, VEL, WALL, WALLCOND, XSPH, FREE_SLIP)
-from engine.physics import eos
+                                     MAT, PHASE, PORE_WATER, POS, PPORE, PRES, RHO, SDEV, VBC, VEL, WALL, WALLCOND,
+                                     XSPH, FREE_SLIP)
 from engine.physics.elasticity import full_tensor, jaumann_rate
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import neighbour_rows
 
 BLOCK = 64  # particles per parallel work item (scratch arrays are per block)
-
-
-@inline
-def density_in_eos(p, row):
-    """The density a pressure p gives in a material's EOS [kg/m^3]."""
-    if row[M.EOS] == eos.TAIT:
-        return eos.tait_density(p, row[M.RHO0], row[M.STIFF], row[M.GAMMA])
-    return eos.hooke_density(p, row[M.RHO0], row[M.STIFF])
 
 
 @parallel_kernel
@@ -79,14 +71,17 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
     de = 0.0
     sx, sy, sz = 0.0, 0.0, 0.0
     grad_v[:, :] = 0.0
+    pore_w = 0.0  # sum over pore-water neighbours of V_a W_ia and V_a p_a W_ia (pore pressure, Shepard)
+    pore_pw = 0.0
+    pore_i = ints[PHASE, i] == PORE_WATER
     n_pairs = 0
     n_ranges = neighbour_rows(xi, yi, zi, grid, prm.support, ranges)
     for rr in range(n_ranges):
         for j in range(ranges[0, rr], ranges[1, rr]):
             dx, dy, dz = xi - real[POS, j], yi - real[POS + 1, j], zi - real[POS + 2, j]
             r2 = dx * dx + dy * dy + dz * dz
-            if r2 >= prm.support * prm.support or j == i:
-                continue
+            if r2 >= prm.support * prm.support or j == i or r2 == 0.0:
+                continue  # r = 0: a pore-water particle on a symmetry plane and its own ghost
             n_pairs += 1
             r = math.sqrt(r2)
             f = kernel_dwdr(r / h, prm.kernel, prm.sigma, h) / r  # grad_i W = f * (r_i - r_j)
@@ -95,15 +90,16 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
             row_j = row_i if wall_j else table[ints[MAT, j]]
             solid_j = (not wall_j) and row_j[M.IS_SOLID] > 0.0
             p_j = real[PRES, j]
-            if wall_j:
-                rho_j = density_in_eos(p_j, row_i)
-                m_j = rho_j * prm.particle_volume
-            else:
-                rho_j, m_j = real[RHO, j], real[MASS, j]
+            rho_j, m_j = real[RHO, j], real[MASS, j]  # walls: set from their extrapolated pressure
             vol_j = m_j / rho_j
             vx, vy, vz = vxi - real[VEL, j], vyi - real[VEL + 1, j], vzi - real[VEL + 2, j]
             vdotg = vx * gx + vy * gy + vz * gz
-            div_term += m_j * vdotg  # paper 000 eq. 11
+            pore_pair = (not wall_j and ((solid_i and not solid_j and ints[PHASE, j] == PORE_WATER)
+                                         or (pore_i and solid_j)))
+            if pore_pair:  # rho_i sum_j V_j v_ij . grad W: pairs with the eq. 16 momentum form below
+                div_term += rho_i * vol_j * vdotg
+            else:
+                div_term += m_j * vdotg  # paper 000 eq. 11
             # artificial viscosity, paper 000 eqs. 16-18
             vr = vx * dx + vy * dy + vz * dz
             pi_ij = 0.0
@@ -115,6 +111,22 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
                 pi_ij = (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
             # momentum, paper 000 eq. 12 with sigma = -P I + s: isotropic part first, deviatoric if solid
             iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij
+            # Pore water against rock, paper 000 eq. 16: the pore-water pressure acts on rock particle i as
+            # -sum_a m_a p_a / (rho_i rho_a) grad W_ia. That IS the water half of this pair term with
+            # p_a / rho_a^2 replaced by p_a / (rho_i rho_a), so eq. 16 REPLACES it (no double counting); the
+            # rock half becomes its mirror p_i / (rho_i rho_a) so the pair force stays antisymmetric
+            # (momentum conserved; the Colagrossi & Landrini 2003 form for unequal densities). The pore water
+            # sees the same pair factor. Only pore-water particles (phase PORE_WATER, released or not) take
+            # it: jet water against rock keeps the eq. 12 form, so dry runs are unchanged. Its continuity
+            # partner (above) is Colagrossi & Landrini's rho_i sum V_j v_ij . grad W: eq. 11's m_j form would
+            # count a rock neighbour's mass 2000/1000 times over in the pore water's density, whose eq. 11
+            # update (linear, not multiplicative) then reaches zero when fractured rock opens.
+            if pore_pair:
+                iso = (p_i + p_j) / (rho_i * rho_j) + pi_ij
+                if solid_i:
+                    w_ij = kernel_value(r / h, prm.kernel, prm.sigma) * vol_j
+                    pore_w += w_ij
+                    pore_pw += w_ij * p_j
             cxx = cyy = czz = -iso
             cxy = cxz = cyz = 0.0
             if solid_i or solid_j:
@@ -136,7 +148,7 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
             ax += m_j * (cxx * gx + cxy * gy + cxz * gz)
             ay += m_j * (cxy * gx + cyy * gy + cyz * gz)
             az += m_j * (cxz * gx + cyz * gy + czz * gz)
-            de += 0.5 * m_j * (p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij) * vdotg
+            de += 0.5 * m_j * iso * vdotg
             fluid_pair = not solid_i and not solid_j
             no_slip_j = not (wall_j and ints[WALLCOND, j] == FREE_SLIP)
             if fluid_pair and no_slip_j and row_i[M.VISC] > 0.0:  # Morris et al. 1997, paper 004 eq. 32
@@ -149,7 +161,7 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
             if fluid_pair and not wall_j and ints[MAT, j] == ints[MAT, i]:
                 if prm.density_diffusion > 0.0:  # delta-SPH with the hydrostatic correction
                     dp_h = row_i[M.RHO0] * prm.gravity * (zi - real[POS + 2, j])
-                    rho_h = density_in_eos(dp_h, row_i) - row_i[M.RHO0]
+                    rho_h = dp_h / (row_i[M.SOUND] * row_i[M.SOUND])  # Tait to first order in dp / B
                     drho += (prm.density_diffusion * h * row_i[M.SOUND] * 2.0 * (rho_j - rho_i - rho_h)
                              * (-f) * r2 / (r2 + eta2) * vol_j)
                 if prm.xsph_epsilon > 0.0:
@@ -176,6 +188,7 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
     real[XSPH + 1, i] = prm.xsph_epsilon * sy
     real[XSPH + 2, i] = prm.xsph_epsilon * sz
     if solid_i:
+        real[PPORE, i] = pore_pw / pore_w if pore_w > 0.0 else 0.0
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[M.SHEAR], ds)
         for k in range(6):

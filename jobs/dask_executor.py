@@ -1,0 +1,218 @@
+"""Dask executor: each attempt runs as one Dask task, and that task runs the same `python -m jobs.child`
+process as the local executor (so a stop really stops the run and a kill really ends it).
+
+- Cancellation: the supervisor sets the Dask Events `jetsph-stop-<job>-<attempt>` (SIGTERM: the run stops
+  and keeps what it wrote) or `jetsph-kill-<job>-<attempt>` (SIGKILL); the task polls them every 0.2 s.
+- Progress: the task writes `progress.json` into the job folder (the shared job store), atomically, at most
+  every 0.2 s; the supervisor side reads it from there and heartbeats it into the job table.
+- A lost Dask worker: the child dies with its worker process (PDEATHSIG); the scheduler reruns the task on
+  another worker, and the task resumes from the job folder's checkpoint when one exists. Once Dask gives up
+  (KilledWorker) the attempt ends as `died` and the supervisor retries it like a dead local child.
+- The job table stays the record of truth: Dask holds no state that a scheduler restart would lose other
+  than the running futures, whose loss ends the attempt as `died` (retried from the checkpoint).
+"""
+from __future__ import annotations
+
+import json
+import logging
+import os
+import socket
+import time
+from concurrent.futures import TimeoutError as FutureTimeout
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from jobs.executor import Execution, Executor, Outcome, Progress, Task
+from jobs.store import CHECKPOINT, write_json_atomic
+
+log = logging.getLogger("jetsph.dask")
+PROGRESS_FILE = "progress.json"
+_POLL_S = 0.2
+CONNECT_TIMEOUT_S = 20.0
+
+
+def _event_names(job_id: str, attempt: int) -> tuple[str, str]:
+    return f"jetsph-stop-{job_id}-{attempt}", f"jetsph-kill-{job_id}-{attempt}"
+
+
+def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
+    """The Dask task: run one attempt in a child process on this worker, watching the stop/kill events.
+    Returns the outcome as a dict (plus where it ran), the only data sent back to the client."""
+    from distributed import Event, get_worker
+
+    from jobs.local import LocalExecutor
+    from jobs.store import JobStore
+
+    out_dir = Path(payload["out_dir"])
+    out_dir.mkdir(parents=True, exist_ok=True)
+    worker = get_worker()
+    resume = payload["resume"] or (out_dir / CHECKPOINT).is_file()  # a rerun after a lost worker resumes
+    task = Task(payload["job_id"], payload["attempt"], payload["spec"], out_dir, resume=resume,
+                render=payload["render"], threads=payload["threads"])
+    started = time.monotonic()
+    execution = LocalExecutor(Path(payload["numba_cache_dir"])).start(task)
+    where = {"worker": worker.address, "worker_pid": os.getpid(), "host": socket.gethostname(),
+             "child_pid": execution.proc.pid}
+    JobStore(out_dir.parent).log(task.job_id, f"dask task {payload['key']} on {worker.address} (pid {os.getpid()}) "
+                                              f"started child pid {execution.proc.pid}"
+                                              f"{' resuming from checkpoint' if resume else ''}")
+    stop_event, kill_event = (Event(n) for n in _event_names(task.job_id, task.attempt))
+    stopped = killed = False
+    last: Progress | None = None
+
+    def write_progress() -> None:
+        write_json_atomic(out_dir / PROGRESS_FILE, {"attempt": task.attempt, "progress": None if last is None
+                                                    else asdict(last), **where})
+
+    write_progress()
+    while True:
+        outcome = execution.wait(_POLL_S)
+        p = execution.progress()
+        if p is not None and p != last:
+            last = p
+            write_progress()
+        if outcome is not None:
+            break
+        try:
+            if not killed and kill_event.is_set():
+                execution.kill()
+                killed = True
+            elif not stopped and stop_event.is_set():
+                execution.stop()
+                stopped = True
+        except Exception:  # noqa: BLE001 - scheduler unreachable: keep running, the supervisor decides
+            log.exception("job %s: cannot read the stop events", task.job_id)
+    return {"outcome": asdict(outcome), **where, "task_wall_s": time.monotonic() - started}
+
+
+class DaskExecutor(Executor):
+    """Starts attempts as tasks on the Dask scheduler at `address` (e.g. tcp://10.0.0.5:8786)."""
+
+    def __init__(self, address: str | Any, numba_cache_dir: Path, *, timeout_s: float = CONNECT_TIMEOUT_S):
+        from distributed import Client
+
+        self.numba_cache_dir = Path(numba_cache_dir).resolve()
+        self.client = address if isinstance(address, Client) else Client(address, timeout=timeout_s,
+                                                                         set_as_default=False)
+        self._own_client = not isinstance(address, Client)
+
+    def start(self, task: Task) -> DaskExecution:
+        key = f"jetsph-{task.job_id}-{task.attempt}-{time.monotonic_ns()}"
+        out_dir = Path(task.out_dir).resolve()
+        (out_dir / PROGRESS_FILE).unlink(missing_ok=True)
+        payload = {"job_id": task.job_id, "attempt": task.attempt, "spec": task.spec, "out_dir": str(out_dir),
+                   "resume": task.resume, "render": task.render, "threads": task.threads,
+                   "numba_cache_dir": str(self.numba_cache_dir), "key": key}
+        try:
+            future = self.client.submit(run_attempt, payload, key=key, pure=False)
+        except Exception as err:  # noqa: BLE001 - e.g. the scheduler is gone
+            raise OSError(f"cannot submit to Dask: {err}") from err
+        return DaskExecution(self.client, future, task, out_dir)
+
+    def close(self) -> None:
+        """Close the client this executor opened."""
+        if self._own_client:
+            self.client.close(timeout=10)
+
+
+class DaskExecution(Execution):
+    """One attempt running as a Dask task."""
+
+    def __init__(self, client: Any, future: Any, task: Task, out_dir: Path):
+        from distributed import Event
+
+        self.client, self.future, self.task, self.out_dir = client, future, task, out_dir
+        self.ident = f"dask {future.key}"
+        self._stop, self._kill = (Event(n, client=client) for n in _event_names(task.job_id, task.attempt))
+        self.info: dict[str, Any] = {}
+        self._outcome: Outcome | None = None
+
+    def wait(self, timeout: float) -> Outcome | None:
+        if self._outcome is not None:
+            return self._outcome
+        try:
+            result = self.future.result(timeout=timeout)
+        except (FutureTimeout, TimeoutError):
+            return None
+        except Exception as err:  # noqa: BLE001 - KilledWorker, CancelledError, a lost scheduler
+            self._outcome = Outcome("died", f"dask task failed: {type(err).__name__}: {err}")
+        else:
+            self.info = {k: v for k, v in result.items() if k != "outcome"}
+            self._outcome = Outcome(**result["outcome"])
+        self._cleanup()
+        return self._outcome
+
+    def progress(self) -> Progress | None:
+        try:
+            data = json.loads((self.out_dir / PROGRESS_FILE).read_text())
+        except (OSError, ValueError):
+            return None
+        if data.get("attempt") != self.task.attempt or not data.get("progress"):
+            return None
+        return Progress(**data["progress"])
+
+    def where(self) -> dict[str, Any]:
+        """Where the task runs now (worker address and pid, child pid), from the job folder."""
+        try:
+            return json.loads((self.out_dir / PROGRESS_FILE).read_text())
+        except (OSError, ValueError):
+            return {}
+
+    def stop(self) -> None:
+        self._set(self._stop)
+
+    def kill(self) -> None:
+        self._set(self._kill)
+        try:
+            self.future.cancel()  # a task not started yet never starts
+        except Exception:  # noqa: BLE001
+            pass
+
+    def _set(self, event: Any) -> None:
+        try:
+            event.set()
+        except Exception:  # noqa: BLE001 - scheduler gone: the task dies with it or is lost anyway
+            log.exception("job %s: cannot set %s", self.task.job_id, event.name)
+
+    def _cleanup(self) -> None:
+        for event in (self._stop, self._kill):
+            try:
+                event.clear()
+            except Exception:  # noqa: BLE001
+                pass
+        self.future.release()
+
+
+def executor_from_settings(settings: Any) -> Executor:
+    """The settings' executor: Dask when `dask_scheduler` is set, else local child processes."""
+    from jobs.local import LocalExecutor
+
+    address = getattr(settings, "dask_scheduler", None)
+    if address:
+        return DaskExecutor(address, settings.numba_cache_dir)
+    return LocalExecutor(settings.numba_cache_dir)
+
+
+def run_dask_worker(address: str, nworkers: int, *, host: str | None = None, threads_per_job: int = 0,
+                    data_dir: Path | None = None) -> int:
+    """`jetsph worker --dask ADDR`: run `nworkers` Dask worker processes (one job each at a time) for the
+    scheduler at `address`, in the foreground, until SIGINT/SIGTERM."""
+    import subprocess
+    import sys
+
+    cmd = [sys.executable, "-m", "distributed.cli.dask_worker", address, "--nworkers", str(nworkers),
+           "--nthreads", "1", "--no-dashboard", "--death-timeout", "60"]
+    if host:
+        cmd += ["--host", host]
+    env = dict(os.environ)
+    if threads_per_job:
+        env["JETSPH_THREADS_PER_JOB"] = str(threads_per_job)
+    if data_dir is not None:
+        env["JETSPH_DATA_DIR"] = str(data_dir)
+    proc = subprocess.Popen(cmd, env=env)
+    try:
+        return proc.wait()
+    except KeyboardInterrupt:
+        proc.terminate()
+        return proc.wait(timeout=30)

@@ -1,0 +1,143 @@
+"""Saturated rock (paper 000 §2.3 eq. 16, §3.2 Fig. 2, §4.2, §4.4): pore-water particles in the rock lattice.
+
+1. At rest: a 2D block with bcc pore water at a known gauge pressure p0 = 1 MPa. At t = 0 every rock particle
+   with pore-water neighbours carries pore_pressure = p0 (Shepard mean of its pore neighbours), its
+   acceleration is exactly eq. 16 (hand-computed here in NumPy) plus gravity, eq. 16 cancels in the
+   interior, and the interior stays at rest while the unconfined faces (where pore water pushes on free rock)
+   start to move.
+2. Trends on the small 2D waterjet of tests/physics/test_waterjet.py (4 x 3 mm block, 15 us): bcc gives a
+   larger excavated ratio than checkered (paper: 0.698 % vs 0.479 %), saturated a wider entrance than dry.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.integrate.simulation import Simulation
+from engine.particles.fields import DYNAMIC, PORE_WATER
+from engine.runner import run_scenario
+from engine.scenarios.waterjet import build_waterjet, pore_points
+from engine.spec.models import SaturationSpec, WaterjetSpec
+from engine.sph.kernels import kernel_dwdr
+
+SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
+             rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5)  # = test_waterjet.SMALL
+P0 = 1.0e6  # known pore pressure [Pa]
+
+
+def _run(tmp_path_factory, name: str, **fields) -> dict:
+    spec = WaterjetSpec(**{**SMALL, **fields})
+    result = run_scenario(spec, tmp_path_factory.mktemp(name))
+    assert result.status == "done", result.reason
+    return result.metrics["scenario"]
+
+
+def test_patterns_and_masses():
+    """Fig. 2: bcc = one pore site per interior cell centre, checkered = half of them; m = n rho_w dx^2."""
+    bcc = WaterjetSpec(**SMALL, saturation=SaturationSpec(state="saturated", pattern="bcc"))
+    chk = WaterjetSpec(**SMALL, saturation=SaturationSpec(state="saturated", pattern="checkered"))
+    p_bcc, p_chk = pore_points(bcc), pore_points(chk)
+    # 20 x 30 rock lattice (half model): 20 x 29 cell centres, the 29 on the mirror x = 0 at half mass
+    assert len(p_bcc) == 20 * 29 and len(p_chk) == 20 * 29 // 2  # exact counts
+    assert len(pore_points(WaterjetSpec(**SMALL))) == 0
+    state = build_waterjet(bcc)
+    sat = state.resolved["saturation"]
+    assert sat["pore_particle_mass_kg"] == pytest.approx(0.2 * 1000.0 * 1e-8, rel=1e-12)
+    assert sat["water_volume_fraction"] == pytest.approx(0.2 * (551 + 29 / 2) / 600, rel=1e-12)
+    # nearest rock particle 0.71 dx away (2D square centre)
+    d = np.min(np.linalg.norm(p_bcc[:, None, :] - _rock_points(bcc)[None, :, :], axis=2), axis=1)
+    assert np.allclose(d, np.sqrt(0.5) * 1e-4, rtol=1e-9)
+
+
+def _rock_points(spec):
+    from engine.scenarios import geometry as geo
+    half, depth, dx = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth, spec.particle_spacing
+    return geo.lattice_box((0.0, 0.0, -depth), (half, half, 0.0), dx, 2)
+
+
+def test_pore_pressure_at_rest_eq16():
+    """Eq. 16 on rock particles of a block with pore water at P0 (jet 3 mm away: never arrives)."""
+    spec = WaterjetSpec(**{**SMALL, "standoff": 3.0e-3, "prefill_column": False, "end_time": 3.0e-7,
+                           "output_interval": 3.0e-7},
+                        saturation=SaturationSpec(state="saturated", pattern="bcc", initial_pore_pressure=P0))
+    sim = Simulation(build_waterjet(spec))
+    sim.initialise()
+    f = {k: sim.field(k) for k in ("position", "acceleration", "pore_pressure", "phase", "kind", "material_id",
+                                   "mass", "density", "pressure", "velocity")}
+    prm = sim.state.params
+    rock_id = sim.state.materials.id_of("rock")
+    rock = (f["material_id"] == rock_id) & (f["kind"] == DYNAMIC)
+    pore = f["phase"] == PORE_WATER
+    x, z = f["position"][:, 0], f["position"][:, 2]
+    half, depth, s = 2.0e-3, 3.0e-3, prm.support
+    # the pore water's EOS pressure is P0 (Tait inverted at build) to round-off
+    assert np.allclose(f["pressure"][pore], P0, rtol=1e-9)
+    # every rock particle with a pore neighbour carries the pore pressure P0 (Shepard mean of uniform P0)
+    has_pore = f["pore_pressure"][rock] != 0.0
+    assert has_pore.sum() == rock.sum()  # every rock particle of a bcc block touches pore water
+    assert np.allclose(f["pore_pressure"][rock], P0, rtol=1e-9)
+    # eq. 16 by hand on rock particles away from the mirror (no ghosts needed) and from the walls (whose
+    # extrapolated pressure also pushes): a_i + g e_z = -sum_a m_a p_a / (rho_i rho_a) grad W_ia
+    pos_p, m_p, rho_p, p_p = f["position"][pore], f["mass"][pore], f["density"][pore], f["pressure"][pore]
+    checked = 0
+    for i in np.flatnonzero(rock & (x > s) & (x < half - s) & (z > -depth + s)):
+        d = f["position"][i] - pos_p
+        r = np.linalg.norm(d, axis=1)
+        near = r < s
+        dwdr = np.array([kernel_dwdr(q, prm.kernel, prm.sigma, prm.h) for q in r[near] / prm.h])
+        eq16 = -np.sum((m_p[near] * p_p[near] / (f["density"][i] * rho_p[near]) * dwdr / r[near])[:, None]
+                       * d[near], axis=0)
+        got = f["acceleration"][i] + np.array([0.0, 0.0, prm.gravity])
+        scale = P0 / (2000.0 * 1e-4)  # p0 / (rho dx) = 5e6 m/s^2, the size of one pore neighbour's push
+        assert np.allclose(got, eq16, rtol=1e-9, atol=1e-9 * scale), (i, got, eq16)
+        checked += 1
+    assert checked > 100
+    top = rock & (x > s) & (x < half - s) & (z > -0.5e-4)
+    interior = rock & (x < half - s) & (z < -s) & (z > -depth + s)  # mirror included (ghosts)
+    top_acc = f["acceleration"][top][:, 2] + prm.gravity
+    # top row: pore water under it only, net eq. 16 push upward of order 0.1 p0 / (rho dx) (porosity 0.2)
+    assert np.all(top_acc > 0.05 * scale), top_acc
+    # interior: the bcc lattice is symmetric, so eq. 16 cancels to round-off
+    assert np.abs(f["acceleration"][interior] + np.array([0, 0, prm.gravity])).max() < 1e-9 * scale
+    # stays at rest: 0.3 us later the interior beyond the signal reach (c_water t + 2 supports from every free
+    # or walled face) has not moved, while the unconfined top face has started to move
+    sim.advance_to(spec.end_time)
+    pos, vel, pp = sim.field("position"), sim.field("velocity"), sim.field("pore_pressure")
+    rock = (sim.field("material_id") == rock_id) & (sim.field("kind") == DYNAMIC)  # reordered by the sort
+    reach = 2449.0 * spec.end_time + 2.0 * s  # 0.73 mm + 0.52 mm
+    x, z = pos[:, 0], pos[:, 2]
+    deep = rock & (x < half - reach) & (z < -reach) & (z > -depth + reach)
+    assert deep.sum() >= 20
+    top = rock & (x > s) & (x < half - s) & (z > -0.6e-4)
+    v_top = np.abs(vel[top][:, 2]).max()
+    v_deep = np.linalg.norm(vel[deep], axis=1).max()
+    # measured: v_deep ~ 1e-4 of v_top (SPH spreads a tail ahead of the physical front); tolerance 1 %
+    assert v_deep < 1e-2 * v_top, (v_deep, v_top)
+    assert np.allclose(pp[deep], P0, rtol=1e-3), pp[deep]  # measured within 1e-5; tolerance 0.1 %
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Dry, bcc and checkered under the same 244.9 m/s jet (critical strain 0.06, repulsion on)."""
+    return {"dry": _run(tmp_path_factory, "dry"),
+            "bcc": _run(tmp_path_factory, "bcc", saturation=SaturationSpec(state="saturated", pattern="bcc")),
+            "checkered": _run(tmp_path_factory, "chk",
+                              saturation=SaturationSpec(state="saturated", pattern="checkered"))}
+
+
+def test_saturation_metrics(runs):
+    sat = runs["bcc"]["saturation"]
+    assert sat["pattern"] == "bcc" and sat["pore_water_particles"] == 580
+    assert runs["checkered"]["saturation"]["pore_water_particles"] == 290
+    assert runs["dry"]["saturation"]["pore_water_particles"] == 0
+    assert "mean_pore_pressure_pa" in sat and np.isfinite(sat["mean_pore_pressure_pa"])
+
+
+def test_bcc_excavates_more_than_checkered(runs):
+    """Paper 000 §4.2: excavated ratio bcc (0.698 %) > checkered (0.479 %)."""
+    assert runs["bcc"]["excavated_ratio_percent"] > runs["checkered"]["excavated_ratio_percent"], runs
+
+
+def test_saturated_entrance_wider_than_dry(runs):
+    """Paper 000 §4.4, Figs. 8-10: the saturated borehole entrance is larger than the dry one."""
+    assert runs["bcc"]["entrance_diameter_m"] > runs["dry"]["entrance_diameter_m"], runs

@@ -1,0 +1,90 @@
+"""Fixtures of the browser tests: the real service (uvicorn in a thread, in-process workers, the real web/
+folder) on a free loopback port, and Debian's Chromium driven headless by playwright (never downloaded).
+Screenshots go to test-artifacts/web/."""
+from __future__ import annotations
+
+import shutil
+import socket
+import threading
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+import pytest
+import uvicorn
+
+from service.app import create_app
+from service.config import Settings
+from tests.conftest import ROOT, poll
+
+CHROMIUM = Path("/usr/bin/chromium")
+ARTIFACTS = ROOT / "test-artifacts" / "web"
+FAST = {"threads_per_job": 1, "lease_s": 3.0, "poll_s": 0.1, "cancel_grace_s": 2.0}
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+DESKTOP = {"width": 1366, "height": 900}
+PHONE = {"width": 390, "height": 844}
+
+
+@pytest.fixture(scope="module")
+def service(warm_engine, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+    """Base URL of a real service with two in-process workers, serving web/ at /."""
+    settings = Settings(data_dir=tmp_path_factory.mktemp("web"), workers=2, max_particles=50_000,
+                        max_end_time=5.0, **FAST)
+    sock = socket.socket()
+    sock.bind(("127.0.0.1", 0))
+    server = uvicorn.Server(uvicorn.Config(create_app(settings, run_workers=True), log_level="warning"))
+    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
+    thread.start()
+    try:
+        poll(lambda: server.started, 20, "uvicorn to start")
+        yield f"http://127.0.0.1:{sock.getsockname()[1]}"
+    finally:
+        server.should_exit = True
+        thread.join(timeout=30)
+        sock.close()
+
+
+@pytest.fixture(scope="module")
+def api(service: str) -> Iterator[httpx.Client]:
+    with httpx.Client(base_url=service, timeout=30) as client:
+        yield client
+
+
+@pytest.fixture(scope="session")
+def browser():
+    if not CHROMIUM.exists():
+        pytest.skip("Debian's chromium is not installed (.ci/setup-system installs it)")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    with sync_api.sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS, headless=True)
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="session")
+def artifacts() -> Path:
+    shutil.rmtree(ARTIFACTS, ignore_errors=True)
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    return ARTIFACTS
+
+
+@pytest.fixture
+def page(browser, service: str, artifacts: Path, request: pytest.FixtureRequest):
+    """A fresh page at desktop width; `page.shot(name)` saves a full-page screenshot; console errors fail."""
+    context = browser.new_context(viewport=DESKTOP, base_url=service)
+    p = context.new_page()
+    errors: list[str] = []
+    p.on("pageerror", lambda exc: errors.append(str(exc)))
+    counter = iter(range(1, 100))
+
+    def shot(name: str, full_page: bool = True) -> Path:
+        path = artifacts / f"{request.node.name}-{next(counter):02d}-{name}.png"
+        p.screenshot(path=str(path), full_page=full_page)
+        return path
+
+    p.shot = shot
+    p.set_default_timeout(30_000)
+    yield p
+    context.close()
+    assert not errors, f"JavaScript errors on the page: {errors}"
