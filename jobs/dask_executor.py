@@ -13,11 +13,13 @@ process as the local executor (so a stop really stops the run and a kill really 
 """
 from __future__ import annotations
 
+import asyncio
 import json
 import logging
 import os
 import socket
 import time
+from concurrent.futures import CancelledError
 from concurrent.futures import TimeoutError as FutureTimeout
 from dataclasses import asdict
 from pathlib import Path
@@ -39,10 +41,9 @@ def _event_names(job_id: str, attempt: int) -> tuple[str, str]:
 def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
     """The Dask task: run one attempt in a child process on this worker, watching the stop/kill events.
     Returns the outcome as a dict (plus where it ran), the only data sent back to the client."""
-    from distributed import Event, get_worker
+    from distributed import get_worker
 
     from jobs.local import LocalExecutor
-    from jobs.store import JobStore
 
     out_dir = Path(payload["out_dir"])
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -54,9 +55,22 @@ def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
     execution = LocalExecutor(Path(payload["numba_cache_dir"])).start(task)
     where = {"worker": worker.address, "worker_pid": os.getpid(), "host": socket.gethostname(),
              "child_pid": execution.proc.pid}
-    JobStore(out_dir.parent).log(task.job_id, f"dask task {payload['key']} on {worker.address} (pid {os.getpid()}) "
-                                              f"started child pid {execution.proc.pid}"
-                                              f"{' resuming from checkpoint' if resume else ''}")
+    try:
+        outcome = _watch(execution, task, out_dir, where, payload["key"], resume)
+    except BaseException:
+        execution.kill()  # never leave the child running when the task itself fails
+        raise
+    return {"outcome": asdict(outcome), **where, "task_wall_s": time.monotonic() - started}
+
+
+def _watch(execution: Any, task: Task, out_dir: Path, where: dict[str, Any], key: str, resume: bool) -> Outcome:
+    """Relay the stop/kill events to the child and its progress to the job folder until it ends."""
+    from distributed import Event
+
+    stamp = time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+    with open(out_dir / "log.txt", "a") as f:
+        f.write(f"[{stamp}] dask task {key} on {where['worker']} (pid {where['worker_pid']}) started child pid "
+                f"{where['child_pid']}{' resuming from checkpoint' if resume else ''}\n")
     stop_event, kill_event = (Event(n) for n in _event_names(task.job_id, task.attempt))
     stopped = killed = False
     last: Progress | None = None
@@ -73,7 +87,7 @@ def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
             last = p
             write_progress()
         if outcome is not None:
-            break
+            return outcome
         try:
             if not killed and kill_event.is_set():
                 execution.kill()
@@ -81,9 +95,8 @@ def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
             elif not stopped and stop_event.is_set():
                 execution.stop()
                 stopped = True
-        except Exception:  # noqa: BLE001 - scheduler unreachable: keep running, the supervisor decides
+        except Exception:
             log.exception("job %s: cannot read the stop events", task.job_id)
-    return {"outcome": asdict(outcome), **where, "task_wall_s": time.monotonic() - started}
 
 
 class DaskExecutor(Executor):
@@ -106,7 +119,7 @@ class DaskExecutor(Executor):
                    "numba_cache_dir": str(self.numba_cache_dir), "key": key}
         try:
             future = self.client.submit(run_attempt, payload, key=key, pure=False)
-        except Exception as err:  # noqa: BLE001 - e.g. the scheduler is gone
+        except Exception as err:
             raise OSError(f"cannot submit to Dask: {err}") from err
         return DaskExecution(self.client, future, task, out_dir)
 
@@ -135,12 +148,13 @@ class DaskExecution(Execution):
             result = self.future.result(timeout=timeout)
         except (FutureTimeout, TimeoutError):
             return None
-        except Exception as err:  # noqa: BLE001 - KilledWorker, CancelledError, a lost scheduler
+        except (Exception, asyncio.CancelledError, CancelledError) as err:  # noqa: BLE001 - KilledWorker, a lost
+            # scheduler, a cancelled future; the events stay set in case the task still runs somewhere
             self._outcome = Outcome("died", f"dask task failed: {type(err).__name__}: {err}")
         else:
             self.info = {k: v for k, v in result.items() if k != "outcome"}
             self._outcome = Outcome(**result["outcome"])
-        self._cleanup()
+            self._cleanup()
         return self._outcome
 
     def progress(self) -> Progress | None:
@@ -164,23 +178,24 @@ class DaskExecution(Execution):
 
     def kill(self) -> None:
         self._set(self._kill)
-        try:
-            self.future.cancel()  # a task not started yet never starts
-        except Exception:  # noqa: BLE001
-            pass
+        if self.future.status == "pending" and not self.where():  # not started yet: it never starts
+            try:
+                self.future.cancel()
+            except Exception:
+                log.debug("job %s: cannot cancel the future", self.task.job_id, exc_info=True)
 
     def _set(self, event: Any) -> None:
         try:
             event.set()
-        except Exception:  # noqa: BLE001 - scheduler gone: the task dies with it or is lost anyway
+        except Exception:
             log.exception("job %s: cannot set %s", self.task.job_id, event.name)
 
     def _cleanup(self) -> None:
         for event in (self._stop, self._kill):
             try:
                 event.clear()
-            except Exception:  # noqa: BLE001
-                pass
+            except Exception:
+                log.debug("job %s: cannot clear %s", self.task.job_id, event.name, exc_info=True)
         self.future.release()
 
 

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from jobs.config import WorkerSettings
 from jobs.executor import Execution, Executor, Outcome, Task
 from jobs.identity import is_dead_here, new_owner
-from jobs.local import LocalExecutor
 from jobs.models import Job, JobState, Lease
 from jobs.queue import JobQueue
 from jobs.store import JobStore

@@ -2,12 +2,12 @@
 child processes) or on a Dask scheduler (--dask), with a progress bar, and write DIR/sweep.csv and
 DIR/sweep.json beside each point's run folder DIR/pNNN_<name>-<value>/.
 
-A `[sweep]` table in SPEC (vary = ["a.b=v1,v2", ...], mode, metrics) gives the defaults; --vary replaces
-its parameters. The job database of the sweep lives in DIR/.jetsph/ (it can be deleted afterwards)."""
+A `[sweep]` table in SPEC gives the defaults: vary = ["a.b=v1,v2", ...] (replaced by --vary), mode
+("product" or "zip"), metrics (metrics.json paths), set = ["a.b=v", ...] (base overrides applied before
+--set; e.g. "driving_pressure=null", which TOML cannot write), title. Shipped: engine/spec/examples/sweeps/. The job database of the sweep lives in DIR/.jetsph/ (it can be deleted afterwards)."""
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import os
 import signal
@@ -18,11 +18,18 @@ from pathlib import Path
 from typing import Any
 
 from jobs.config import WorkerSettings
-from jobs.models import TERMINAL, JobState
+from jobs.models import TERMINAL
 from jobs.queue import JobQueue
 from jobs.store import JobStore, write_json_atomic
-from jobs.sweeps import DEFAULT_MAX_POINTS, SweepError, cancel_sweep, create_sweep, parse_vary, sweep_status, \
-    table_csv
+from jobs.sweeps import (
+    DEFAULT_MAX_POINTS,
+    SweepError,
+    cancel_sweep,
+    create_sweep,
+    parse_vary,
+    sweep_status,
+    table_csv,
+)
 
 EXIT_INVALID = 2
 log = logging.getLogger("jetsph.sweep")
@@ -66,7 +73,7 @@ def _base_and_section(spec_path: Path, overrides: list[str]) -> tuple[dict[str, 
 
     data = read_spec_file(spec_path)
     section = data.pop("sweep", None) or {}
-    return apply_overrides(data, overrides), section
+    return apply_overrides(data, [*section.get("set", []), *overrides]), section
 
 
 class _Bar:

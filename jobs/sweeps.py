@@ -46,7 +46,7 @@ class SweepError(ValueError):
     """A sweep request that cannot be expanded; `errors` lists (field, reason) pairs."""
 
     def __init__(self, message: str, errors: list[dict[str, str]]):
-        super().__init__(message)
+        super().__init__(f"{message} " + "; ".join(f"{e['field']}: {e['reason']}" for e in errors[:5]))
         self.errors = errors
 
 

@@ -707,7 +707,10 @@ async function sweepsView(main) {
     const resp = await api("/v1/sweeps", { method: "POST", json: { base, parameters: [{ path, values }], mode: "product" } });
     if (resp.ok) { const s = await resp.json(); location.hash = `#/sweeps/${s.id}`; return; }
     const body = await resp.json().catch(() => ({}));
-    if (resp.status === 422) { clearErrors(form); showErrors(form, mapServerErrors(body.errors).map(([f, r]) => [f.replace(/^base\./, ""), r]), "server"); sweepStatus.textContent = "Rejected (422)."; return; }
+    if (resp.status === 422) { clearErrors(form); const mapped = mapServerErrors(body.errors).map(([f, r]) => [f.replace(/^(base|points\.\d+)\./, ""), r]);
+      const onSweep = mapped.filter(([f]) => /^(parameters|mode|points)\b/.test(f));
+      if (onSweep.length) err.textContent = onSweep.map(([f, r]) => `⚠ ${f}: ${r}`).join(" · ");
+      showErrors(form, mapped.filter(([f]) => !/^(parameters|mode|points)\b/.test(f)), "server"); sweepStatus.textContent = "Rejected (422)."; return; }
     if (resp.status !== 404 && resp.status !== 405) { sweepStatus.textContent = problemText(body, resp.status); return; }
     // No /v1/sweeps on this service: one job per value, remembered here.
     const points = [];
@@ -728,7 +731,7 @@ async function sweepsView(main) {
   const remote = await apiJSON("/v1/sweeps").catch(() => null);
   const items = [...(remote?.items || (Array.isArray(remote) ? remote : [])), ...localSweeps().reverse()];
   list.replaceChildren(items.length ? h("ul", {}, items.map((s) => h("li", {}, h("a", { href: `#/sweeps/${s.id}` }, `${s.title || s.id}`),
-    ` — ${(s.parameters || []).map((p) => p.path || p).join(", ")} · ${(s.points || s.jobs || []).length || s.count || "?"} points${s.local ? " (run as separate jobs)" : ""}`)))
+    ` — ${(s.parameters || []).map((p) => p.path || p).join(", ")} · ${(s.points || s.jobs || []).length || s.total || s.count || "?"} points${s.local ? " (run as separate jobs)" : ""}`)))
     : h("p", { class: "help" }, "No sweeps yet."));
 }
 
@@ -745,8 +748,9 @@ async function sweepView(main, id) {
     const jobId = p.job_id || p.id || p.job?.id;
     const job = await apiJSON(`/v1/jobs/${jobId}`).catch(() => null);
     const value = (p.values || p.parameters || {})[param] ?? p[param];
-    let metrics = p.metrics || null;
-    if (!metrics && job?.state === "succeeded") metrics = await apiJSON(`/v1/jobs/${jobId}/metrics`).catch(() => null);
+    let metrics = null;   // the whole metrics.json, so that any metric can be plotted
+    if (job?.state === "succeeded") metrics = await apiJSON(`/v1/jobs/${jobId}/metrics`).catch(() => null);
+    if (!metrics) metrics = p.metrics || null;
     return { jobId, job, value, metrics, state: job?.state || p.state };
   }));
   const flat = (m) => { const out = {}; const walk = (o, pre) => { for (const [k, v] of Object.entries(o || {})) { if (typeof v === "number") out[pre + k] = v; else if (v && typeof v === "object" && !Array.isArray(v)) walk(v, pre + k + "."); } }; walk(m, ""); return out; };
@@ -754,7 +758,7 @@ async function sweepView(main, id) {
   const keys = [...new Set(points.flatMap((p) => Object.keys(p.flat)))];
   const preferred = ["scenario.crater_depth_m", "scenario.peak_impact_pressure_pa", "scenario.excavated_ratio_percent", "run.steps"];
   const metricSel = h("select", { id: "sweep-metric" }, keys.map((k) => h("option", { value: k }, k)));
-  metricSel.value = preferred.find((k) => keys.includes(k)) || keys[0] || "";
+  metricSel.value = (keys.includes(state.sweepMetric) && state.sweepMetric) || preferred.find((k) => keys.includes(k)) || keys[0] || "";
   const done = points.filter((p) => TERMINAL.has(p.state)).length;
   const area = h("div", { id: "sweep-plot" }), table = h("div");
   const draw = () => {
@@ -768,9 +772,14 @@ async function sweepView(main, id) {
       h("tbody", {}, points.map((p) => h("tr", { "data-state": p.state }, h("td", { class: "num" }, fmtNum(p.value)), h("td", {}, stateBadge(p.state || "?")),
         h("td", { class: "num" }, p.flat[k] !== undefined ? fmtNum(p.flat[k]) : "—"), h("td", {}, h("a", { href: `#/jobs/${p.jobId}` }, p.jobId)))))));
   };
-  metricSel.addEventListener("change", draw);
+  metricSel.addEventListener("change", () => { state.sweepMetric = metricSel.value; draw(); });
   box.append(h("p", {}, `${sweep.title || ""} — ${param} over ${points.length} values; ${done} of ${points.length} finished.`,
     sweep.local ? h("span", { class: "help" }, " (this service has no /v1/sweeps: the points run as separate jobs, listed in this browser only)") : null),
+    sweep.local ? null : h("div", { class: "actions" }, download(`/v1/sweeps/${encodeURIComponent(id)}/table.csv`, "table.csv"),
+      done < points.length ? h("button", { type: "button", class: "cancel", onclick: async () => {
+        const r = await api(`/v1/sweeps/${encodeURIComponent(id)}`, { method: "DELETE" });
+        if (!r.ok) showBanner("Cancel sweep: HTTP " + r.status); sweepView(main, id);
+      } }, "Cancel the remaining points") : null),
     h("div", { class: "row" }, h("label", { for: "sweep-metric" }, "Metric: "), metricSel), area, table);
   draw();
   if (done < points.length) { const t = setTimeout(() => { if (location.hash === `#/sweeps/${id}`) sweepView(main, id); }, 3000); state.sweepTimer = t; }

@@ -2,7 +2,7 @@
 saturated rock and draws the final cross-sections (mirrored about the jet axis) into one PNG.
 
     python -m engine.analysis.compare_holes OUT_DIR [--spec engine/spec/examples/waterjet_saturated_2d.toml]
-        [--set end_time=1.5e-5 ...] [--patterns bcc checkered]
+        [--set end_time=1.5e-5 ...] [--patterns bcc checkered] [--reuse]
 
 Writes OUT_DIR/{dry,<pattern>...}/ (ordinary run folders) and OUT_DIR/images/dry_vs_saturated.png.
 Colours: intact rock grey, failed rock red (removed: dark red), pore water blue, jet water light blue.
@@ -38,8 +38,9 @@ def _panel(ax, run_dir: Path, metrics: dict, label: str, dx: float) -> None:
         x, z = pos[mask, 0] * 1e3, pos[mask, 2] * 1e3
         ax.scatter(np.concatenate([x, -x]), np.concatenate([z, z]), s=size, c=colour, label=name, linewidths=0)
     ax.set_aspect("equal")
-    ax.set_xlim(-2.2, 2.2)
-    ax.set_ylim(-3.2, 1.0)
+    half, depth = 1e3 * pos0[rock, 0].max(), -1e3 * pos0[rock, 2].min()
+    ax.set_xlim(-half - 0.2, half + 0.2)
+    ax.set_ylim(-depth - 0.2, 1.0)
     ax.set_xlabel("x [mm]")
     ax.set_title(f"{label}\nexcavated {metrics['excavated_ratio_percent']:.2f} %, entrance "
                  f"{metrics['entrance_diameter_m'] * 1e3:.2f} mm, depth {metrics['crater_depth_m'] * 1e3:.2f} mm",
@@ -60,6 +61,7 @@ def main(argv: list[str] | None = None) -> int:
                         / "waterjet_saturated_2d.toml")
     parser.add_argument("--set", dest="overrides", action="append", default=[])
     parser.add_argument("--patterns", nargs="+", default=["bcc", "checkered"])
+    parser.add_argument("--reuse", action="store_true", help="plot existing run folders instead of running")
     args = parser.parse_args(argv)
     base = apply_overrides(read_spec_file(args.spec), args.overrides)
     cases = [("dry", {**base, "saturation": {"state": "dry"}})]
@@ -69,9 +71,15 @@ def main(argv: list[str] | None = None) -> int:
     fig, axes = plt.subplots(1, len(cases), figsize=(4.2 * len(cases), 4.6), sharey=True)
     for ax, (name, data) in zip(np.atleast_1d(axes), cases):
         spec = parse_spec(data)
-        result = run_scenario(spec, args.out_dir / name)
-        m = result.metrics["scenario"]
-        print(name, result.status, {k: m[k] for k in ("excavated_ratio_percent", "entrance_diameter_m",
+        if args.reuse and (args.out_dir / name / "metrics.json").exists():
+            import json
+            metrics = json.loads((args.out_dir / name / "metrics.json").read_text())
+            status = metrics["run"]["status"]
+        else:
+            result = run_scenario(spec, args.out_dir / name)
+            metrics, status = result.metrics, result.status
+        m = metrics["scenario"]
+        print(name, status, {k: m[k] for k in ("excavated_ratio_percent", "entrance_diameter_m",
                                                         "crater_depth_m", "removed_particles")},
               m["saturation"].get("pore_water_particles"), m["saturation"].get("mean_pore_pressure_pa"))
         _panel(ax, args.out_dir / name, m, "dry" if name == "dry" else f"saturated ({name})",

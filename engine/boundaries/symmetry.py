@@ -27,8 +27,8 @@ def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flag
         upto = total
         for i in range(upto):
             d = real[POS + a, i] - c
-            if d < 0.0 or d >= support:
-                continue
+            if d < -1e-9 * support or d >= support:  # a particle ON the plane (pore water, paper 000
+                continue  # §3.2) keeps its image when round-off moves it just below
             if total >= capacity:
                 flags[errors.CAPACITY] = 1
                 return total

@@ -54,7 +54,7 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("material_id", 1, np.int32, "-", True),
     FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC, WALL or INFLOW
     FieldDef("failed", 1, np.int32, "-", True),
-    FieldDef("phase", 1, np.int32, "-", True),  # soil-water two-phase label (later)
+    FieldDef("phase", 1, np.int32, "-", True),  # 0, or PORE_WATER for the rock's pore water
     FieldDef("wall_condition", 1, np.int32, "-", False),  # NO_SLIP or FREE_SLIP (wall particles)
     FieldDef("ghost_plane", 1, np.int32, "-", False, False),  # symmetry plane of a ghost
 )

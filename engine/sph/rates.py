@@ -11,6 +11,10 @@ One gather loop over neighbours serves water and solids (paper 000: "the same pa
 - delta-SPH density diffusion (Molteni & Colagrossi 2009) with the hydrostatic correction of Fourtakas
   et al. (2019), between particles of the same fluid;
 - the velocity gradient of solids, turned into the Jaumann stress rate (paper 000 eq. 15).
+- pore water against rock (paper 000 eq. 16): rock–pore-water pairs take the pair factor
+  (p_i + p_a) / (rho_i rho_a), whose pore-water half is eq. 16 and which replaces eq. 12's p_a / rho_a^2
+  for those pairs, with the matching continuity rho_i sum V_j v_ij . grad W (Colagrossi & Landrini 2003);
+  each rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure.
 Wall particles carry an extrapolated pressure and the density and mass it gives in their neighbours'
 EOS (engine.boundaries.walls); a wall neighbour j of particle i takes i's material parameters.
 """

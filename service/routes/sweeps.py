@@ -10,8 +10,17 @@ from pydantic import BaseModel, Field
 from starlette.concurrency import run_in_threadpool
 
 from jobs.queue import JobQueue, QueueFull
-from jobs.sweeps import DEFAULT_MAX_POINTS, Parameter, SweepError, SweepNotFound, SweepTable, cancel_sweep, \
-    create_sweep, sweep_status, table_csv
+from jobs.sweeps import (
+    DEFAULT_MAX_POINTS,
+    Parameter,
+    SweepError,
+    SweepNotFound,
+    SweepTable,
+    cancel_sweep,
+    create_sweep,
+    sweep_status,
+    table_csv,
+)
 from service import deps
 from service.config import Settings
 from service.problems import ProblemError

@@ -60,7 +60,8 @@ def test_same_sweep_same_metrics_on_dask_and_embedded(cluster, tiny_spec, tmp_pa
         sweeps = {"embedded": (q1, s1, create_sweep(q1, tiny_spec(), params, metrics=["run.steps"])),
                   "dask": (q2, s2, create_sweep(q2, tiny_spec(), params, metrics=["run.steps"]))}
         for name, (q, s, sweep) in sweeps.items():
-            poll(lambda: _finished(q, [p["job_id"] for p in sweep.points]), JOB_TIMEOUT, f"the {name} sweep")
+            ids = [p["job_id"] for p in sweep.points]
+            poll(lambda q=q, ids=ids: _finished(q, ids), JOB_TIMEOUT, f"the {name} sweep")
             status = sweep_status(q, sweep, s.folder)
             assert status["counts"]["succeeded"] == 2, status
             tables[name] = [json.loads((s.folder(p["job_id"]) / "metrics.json").read_text())

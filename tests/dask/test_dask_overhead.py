@@ -24,7 +24,7 @@ def _one(executor, store: JobStore, job_id: str, spec: dict) -> tuple[float, flo
 
 
 def test_overhead_per_job_dask_vs_embedded(cluster, tiny_spec, tmp_path: Path):
-    spec = tiny_spec("end_time=0.005")
+    spec = tiny_spec("end_time=0.01")
     store = JobStore(tmp_path / "jobs")
     local, dask = LocalExecutor(tmp_path / "nc"), DaskExecutor(cluster.scheduler_address, tmp_path / "nc")
     try:

@@ -42,7 +42,7 @@ REL_TOL = 0.15  # see the module docstring
 def reference_front() -> dict[float, float]:
     """Mean Z of the four digitisations at each T."""
     if not DATA.exists():
-        pytest.skip(f"reference data not found: {DATA}")
+        pytest.fail(f"reference data not found: {DATA} (shared/ must sit beside the checkout)")
     rows = [r for r in csv.reader(line for line in DATA.read_text().splitlines() if not line.startswith("#"))]
     head, body = rows[0], rows[1:]
     t_col, mean_col = head.index("T"), head.index("mean")

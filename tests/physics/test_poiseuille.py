@@ -51,7 +51,7 @@ CENTRE_TOL = 0.015
 
 def analytic() -> tuple[np.ndarray, dict[float, np.ndarray]]:
     if not DATA.exists():
-        pytest.skip(f"reference data not found: {DATA}")
+        pytest.fail(f"reference data not found: {DATA} (shared/ must sit beside the checkout)")
     lines = [line for line in DATA.read_text().splitlines() if not line.startswith("#")]
     rows = list(csv.reader(lines))
     head, body = rows[0], np.array(rows[1:], dtype=float)

@@ -144,7 +144,7 @@ def test_sweep_plots_the_metric_against_the_parameter(page, api: httpx.Client):
     page.click("#submit-job")
     page.wait_for_url(re.compile(r"#/sweeps/.+"))
     page.wait_for_function("document.querySelectorAll('.sweep-table [data-state=succeeded]').length === 2",
-                           timeout=JOB_S)
+                           timeout=2 * JOB_S)  # two points at once: both may recompile a changed engine
     page.select_option("#sweep-metric", "run.steps")
     line = page.locator("#sweep-plot svg polyline.series")
     assert len(line.get_attribute("points").split()) == 2
