@@ -14,11 +14,11 @@ import math
 
 import numpy as np
 
-from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, PORE_WATER, WALL
 from engine.particles import materials as M
+from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, PORE_WATER, WALL
 from engine.particles.materials import build_material_table
-from engine.scenarios import geometry as geo
 from engine.physics import eos
+from engine.scenarios import geometry as geo
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
 from engine.spec.models import FluidMaterial, WaterjetSpec
 from engine.sph.kernels import SUPPORT
