@@ -15,6 +15,7 @@ RESULT_FILES: dict[str, str] = {
     "result.h5": "application/x-hdf5",
     "metrics.json": "application/json",
     "timeseries.csv": "text/csv",
+    "crater_profile.csv": "text/csv",
     "log.txt": "text/plain",
 }
 """The files of a job folder a client may fetch, with their media types."""

@@ -95,7 +95,7 @@ function fmtNum(v) {
 }
 
 function stateBadge(s) {
-  const icon = { queued: "⏳", running: "▶", succeeded: "✔", failed: "✖", cancelled: "⏹", cancelling: "⏹" }[s] || "•";
+  const icon = { queued: "…", running: "▶", succeeded: "✔", failed: "✖", cancelled: "■", cancelling: "■" }[s] || "•";
   return h("span", { class: "badge state-" + s, "data-state": s }, `${icon} ${s}`);
 }
 
@@ -735,7 +735,23 @@ async function sweepsView(main) {
     : h("p", { class: "help" }, "No sweeps yet."));
 }
 
+/* The unit of a dotted spec path, from the scenario's JSON Schema descriptions. */
+function paramUnit(path, scenario) {
+  const schemas = state.scenarios ? (scenario && state.scenarios[scenario] ? [state.scenarios[scenario]] : Object.values(state.scenarios)) : [];
+  for (const root of schemas) {
+    let s = root, prop = null;
+    for (const part of path.split(".")) {
+      prop = s?.properties?.[part];
+      if (!prop) break;
+      s = classify(prop, root).s;
+    }
+    if (prop) return unitOf(s.description);
+  }
+  return "";
+}
+
 async function sweepView(main, id) {
+  await loadCatalogue().catch(() => {});
   const box = h("section", { class: "card", id: "sweep" }, h("h2", {}, "Sweep " + id));
   main.replaceChildren(h("p", {}, h("a", { href: "#/sweeps" }, "← Sweeps")), box);
   let sweep = localSweeps().find((s) => s.id === id);
@@ -761,14 +777,16 @@ async function sweepView(main, id) {
   metricSel.value = (keys.includes(state.sweepMetric) && state.sweepMetric) || preferred.find((k) => keys.includes(k)) || keys[0] || "";
   const done = points.filter((p) => TERMINAL.has(p.state)).length;
   const area = h("div", { id: "sweep-plot" }), table = h("div");
+  const pUnit = paramUnit(param, sweep.points?.[0]?.scenario || points[0]?.job?.scenario);
+  const pLabel = param + (pUnit ? ` [${pUnit}]` : "");
   const draw = () => {
     const k = metricSel.value, unit = metricUnit(k.split(".").pop());
     const ok = points.filter((p) => p.flat[k] !== undefined).sort((a, b) => a.value - b.value);
     area.replaceChildren();
-    if (ok.length) JetPlot.linePlot(area, { title: `${k} vs ${param}`, xLabel: param, yLabel: k + (unit ? ` [${unit}]` : ""), markers: true,
+    if (ok.length) JetPlot.linePlot(area, { title: `${k} vs ${param}`, xLabel: pLabel, yLabel: k + (unit ? ` [${unit}]` : ""), markers: true,
       series: [{ name: k, x: ok.map((p) => p.value), y: ok.map((p) => p.flat[k]) }] });
     else area.append(h("p", { class: "help" }, "No finished points yet."));
-    table.replaceChildren(h("table", { class: "jobs sweep-table" }, h("thead", {}, h("tr", {}, h("th", {}, param), h("th", {}, "State"), h("th", {}, k + (unit ? ` [${unit}]` : "")), h("th", {}, "Job"))),
+    table.replaceChildren(h("table", { class: "jobs sweep-table" }, h("thead", {}, h("tr", {}, h("th", {}, pLabel), h("th", {}, "State"), h("th", {}, k + (unit ? ` [${unit}]` : "")), h("th", {}, "Job"))),
       h("tbody", {}, points.map((p) => h("tr", { "data-state": p.state }, h("td", { class: "num" }, fmtNum(p.value)), h("td", {}, stateBadge(p.state || "?")),
         h("td", { class: "num" }, p.flat[k] !== undefined ? fmtNum(p.flat[k]) : "—"), h("td", {}, h("a", { href: `#/jobs/${p.jobId}` }, p.jobId)))))));
   };

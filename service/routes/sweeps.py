@@ -87,7 +87,7 @@ async def submit_sweep(body: SweepRequest, response: Response, settings: deps.Se
     return sweep_status(queue, _sweep(sweep_id, queue), store.folder)
 
 
-@router.get("/sweeps", responses=problems(401))
+@router.get("/sweeps", responses=problems(401, 422))
 def list_sweeps(queue: deps.QueueDep,
                 limit: int = Query(50, ge=1, le=200, description="Sweeps to list, newest first [-].")):
     """Sweeps, newest first (id, title, mode, point count)."""
@@ -97,7 +97,7 @@ def list_sweeps(queue: deps.QueueDep,
                       for s in SweepTable(queue.path).page(limit)]}
 
 
-@router.get("/sweeps/{sweep_id}", responses={200: {"content": {"text/csv": {}}}, **problems(401, 404)})
+@router.get("/sweeps/{sweep_id}", responses={200: {"content": {"text/csv": {}}}, **problems(401, 404, 422)})
 def get_sweep(sweep_id: str, queue: deps.QueueDep, store: deps.StoreDep,
               format: Literal["json", "csv"] = Query("json", description="csv: the metrics table only.")):
     """The sweep's point states and, as points finish, the table of chosen metrics per point."""

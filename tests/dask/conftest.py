@@ -6,7 +6,6 @@ from collections.abc import Iterator
 
 import pytest
 
-distributed = pytest.importorskip("distributed")
 
 
 @pytest.fixture(scope="module")

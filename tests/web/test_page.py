@@ -21,7 +21,7 @@ def open_form(page, example: str | None = None, scenario: str | None = None):
     if example:
         page.select_option("#example", example)
         page.wait_for_function("document.querySelector('form.spec-form').dataset.scenario && "
-                               f"document.querySelector('[data-path=\"title\"]').value !== ''")
+                               "document.querySelector('[data-path=\"title\"]').value !== ''")
     return page.locator("form.spec-form")
 
 
@@ -143,7 +143,7 @@ def test_sweep_plots_the_metric_against_the_parameter(page, api: httpx.Client):
     page.shot("sweep-form")
     page.click("#submit-job")
     page.wait_for_url(re.compile(r"#/sweeps/.+"))
-    page.wait_for_function("document.querySelectorAll('.sweep-table [data-state=succeeded]').length === 2",
+    page.wait_for_function("document.querySelectorAll('.sweep-table tbody tr[data-state=succeeded]').length === 2",
                            timeout=2 * JOB_S)  # two points at once: both may recompile a changed engine
     page.select_option("#sweep-metric", "run.steps")
     line = page.locator("#sweep-plot svg polyline.series")
