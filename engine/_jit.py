@@ -38,6 +38,8 @@ import numba  # noqa: E402  (after NUMBA_CACHE_DIR is set)
 
 # Hot loops: parallel over particles, cached. fastmath is off: kernels check NaN and inf.
 parallel_kernel = numba.njit(parallel=True, cache=True, fastmath=False, nogil=True)
+# The pair loops, which check no NaN or inf (the time-step reduction does): fastmath measured faster.
+pair_kernel = numba.njit(parallel=True, cache=True, fastmath=True, nogil=True)
 # Serial helpers inlined into the hot loops.
 inline = numba.njit(cache=True, inline="always", fastmath=False, nogil=True)
 # Serial drivers (the step loop) that call the parallel kernels.

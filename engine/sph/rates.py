@@ -24,7 +24,7 @@ import math
 
 import numpy as np
 
-from engine._jit import inline, parallel_kernel, prange
+from engine._jit import inline, pair_kernel, prange
 from engine.particles import materials as M
 from engine.particles.fields import (ACC, DENERGY, DRHO, DSDEV, DSTRAIN, DYNAMIC, FAILED, GPLANE, KIND, MASS,
                                      MAT, PHASE, PORE_WATER, POS, PPORE, PRES, RHO, SDEV, VBC, VEL, WALL, WALLCOND,
@@ -36,7 +36,7 @@ from engine.sph.neighbours import neighbour_rows
 BLOCK = 64  # particles per parallel work item (scratch arrays are per block)
 
 
-@parallel_kernel
+@pair_kernel
 def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
     """Rates of every dynamic, non-ghost particle in [0, n); returns the number of pair interactions."""
     n_blocks = (n + BLOCK - 1) // BLOCK
