@@ -25,6 +25,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from engine.particles.fields import WALL
+
 __all__ = ["RenderError", "render_images", "rendering_available"]
 
 GL_PACKAGES = ("libegl1", "libegl-mesa0", "libgl1-mesa-dri")
@@ -41,6 +43,8 @@ _UNAVAILABLE = ("off-screen rendering unavailable: install " + " ".join(GL_PACKA
 MATERIAL_COLORS = ("#1f77b4", "#8c564b", "#7f7f7f", "#bcbd22", "#17becf", "#9467bd", "#2ca02c",
                    "#e377c2", "#ff7f0e", "#393b79")
 FAILED_COLOR = "#d62728"
+WALL_COLOR = "#d9d9d9"
+
 
 
 class RenderError(RuntimeError):
@@ -342,10 +346,15 @@ class _Scene:
         if with_failed and "failed" in self.data:
             failed = np.asarray(self.data["failed"]).reshape(n, -1)[:, 0] == 1
         out = []
+        wall = np.zeros(n, dtype=bool)
+        if key == "material_id" and "kind" in self.data:  # fixed wall particles apart, whatever material
+            wall = np.asarray(self.data["kind"]).reshape(n, -1)[:, 0] == WALL
+            if (mask & wall).any():
+                out.append(("wall", WALL_COLOR, mask & wall, 0.0))
         if key in self.data:
             values = np.asarray(self.data[key]).reshape(n, -1)[:, 0]
-            for i, v in enumerate(np.unique(values[mask])):
-                sel = mask & (values == v) & ~failed
+            for i, v in enumerate(np.unique(values[mask & ~wall])):
+                sel = mask & (values == v) & ~failed & ~wall
                 if sel.any():
                     out.append((f"{key} {v:g}", MATERIAL_COLORS[i % len(MATERIAL_COLORS)], sel, 0.0))
         else:
