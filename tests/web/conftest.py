@@ -4,22 +4,18 @@ Screenshots go to test-artifacts/web/."""
 from __future__ import annotations
 
 import shutil
-import socket
-import threading
 from collections.abc import Iterator
 from pathlib import Path
 
 import httpx
 import pytest
-import uvicorn
 
-from service.app import create_app
 from service.config import Settings
-from tests.conftest import ROOT, poll
+from tests.conftest import ROOT
+from tests.service.conftest import FAST, live_app
 
 CHROMIUM = Path("/usr/bin/chromium")
 ARTIFACTS = ROOT / "test-artifacts" / "web"
-FAST = {"threads_per_job": 1, "lease_s": 3.0, "poll_s": 0.1, "cancel_grace_s": 2.0}
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 DESKTOP = {"width": 1366, "height": 900}
@@ -31,18 +27,8 @@ def service(warm_engine, tmp_path_factory: pytest.TempPathFactory) -> Iterator[s
     """Base URL of a real service with two in-process workers, serving web/ at /."""
     settings = Settings(data_dir=tmp_path_factory.mktemp("web"), workers=2, max_particles=50_000,
                         max_end_time=5.0, **FAST)
-    sock = socket.socket()
-    sock.bind(("127.0.0.1", 0))
-    server = uvicorn.Server(uvicorn.Config(create_app(settings, run_workers=True), log_level="warning"))
-    thread = threading.Thread(target=server.run, kwargs={"sockets": [sock]}, daemon=True)
-    thread.start()
-    try:
-        poll(lambda: server.started, 20, "uvicorn to start")
-        yield f"http://127.0.0.1:{sock.getsockname()[1]}"
-    finally:
-        server.should_exit = True
-        thread.join(timeout=30)
-        sock.close()
+    with live_app(settings, run_workers=True) as client:
+        yield str(client.base_url).rstrip("/")
 
 
 @pytest.fixture(scope="module")
