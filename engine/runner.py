@@ -21,6 +21,7 @@ from engine.analysis.metrics import scenario_metrics
 from engine.integrate.simulation import Simulation
 from engine.io.files import read_csv_rows, write_csv, write_json
 from engine.io.vtkhdf import VTKHDFWriter
+from engine.particles.fields import OUTFLOW
 from engine.particles.particle_set import output_fields
 from engine.scenarios import build
 from engine.spec.models import ScenarioBase
@@ -149,7 +150,8 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
     metrics = {
         "run": {
             "status": status, "reason": reason, "exit_code": RunResult(status, reason, {}, out_dir).exit_code,
-            "particles": state.n, "steps": sim.steps, "simulated_time_s": sim.time, "wall_time_s": wall,
+            "particles": state.n, "outflow_particles": int((sim.field("kind") == OUTFLOW).sum()),
+            "steps": sim.steps, "simulated_time_s": sim.time, "wall_time_s": wall,
             "particle_steps_per_s": state.n * sim.steps / wall if wall > 0 else 0.0,
             "pair_interactions": sim.pairs, "peak_rss_mb": peak_memory_mb(),
             "binding_dt_limit": sim.binding_limit, "last_dt_s": float(sim.clock[1]),

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from engine import errors
 from engine._jit import serial
-from engine.particles.fields import GPLANE, POS, POS0, SDEV, VBC, VEL, XSPH
+from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
 _FLIP_A = (3, 3, 4)
@@ -29,6 +29,8 @@ def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flag
             d = real[POS + a, i] - c
             if d < -1e-9 * support or d >= support:  # a particle ON the plane (pore water, paper 000
                 continue  # §3.2) keeps its image when round-off moves it just below
+            if ints[KIND, i] == OUTFLOW:
+                continue
             if total >= capacity:
                 flags[errors.CAPACITY] = 1
                 return total

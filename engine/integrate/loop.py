@@ -78,11 +78,12 @@ def _copy(src, dst, n):
 @serial
 def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, prm, geo):
     """Steps 3–5: neighbours, pressure, walls, rates. Returns (particles, pairs, data_in_alt)."""
-    n = sort_by_cell(real, ints, alt_r, alt_i, n, grid, True, bufs.cells, bufs.order, bufs.counts, bufs.flags)
+    n = sort_by_cell(real, ints, alt_r, alt_i, n, grid, True, prm.outflow, bufs.cells, bufs.order, bufs.counts,
+                     bufs.flags)
     in_alt = True
     if geo.plane_axis.size > 0:
         n = add_symmetry_ghosts(alt_r, alt_i, n, geo.plane_axis, geo.plane_position, prm.support, bufs.flags)
-        n = sort_by_cell(alt_r, alt_i, real, ints, n, grid, False, bufs.cells, bufs.order, bufs.counts,
+        n = sort_by_cell(alt_r, alt_i, real, ints, n, grid, False, prm.outflow, bufs.cells, bufs.order, bufs.counts,
                          bufs.flags)
         in_alt = False
     cur_r = alt_r if in_alt else real

@@ -52,7 +52,7 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
     FieldDef("material_id", 1, np.int32, "-", True),
-    FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC, WALL or INFLOW
+    FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC, WALL, INFLOW or OUTFLOW
     FieldDef("failed", 1, np.int32, "-", True),
     FieldDef("phase", 1, np.int32, "-", True),  # 0, or PORE_WATER for the rock's pore water
     FieldDef("wall_condition", 1, np.int32, "-", False),  # NO_SLIP or FREE_SLIP (wall particles)
@@ -63,6 +63,7 @@ FIELDS: tuple[FieldDef, ...] = (
 DYNAMIC = 0  # integrated in time (fluid or solid)
 WALL = 1  # fixed boundary particle
 INFLOW = 2  # nozzle buffer particle: moves at the prescribed jet velocity until it leaves the nozzle
+OUTFLOW = 3  # left the domain through an outflow boundary: no longer simulated, kept for the record
 # A ghost (mirror image across a symmetry plane, rebuilt every step) keeps its source's kind and has
 # ghost_plane >= 0; every other particle has ghost_plane = -1.
 NO_SLIP = 0

@@ -59,6 +59,7 @@ def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0
                         gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
                         density_diffusion=num.density_diffusion, cfl=num.cfl, min_dt=num.min_dt,
                         repulsion_strength=float(repulsion[0]), repulsion_range=float(repulsion[1]),
+                        outflow=spec.outflow,
                         domain_lower=np.asarray(domain_lower, float), domain_upper=np.asarray(domain_upper, float))
 
 

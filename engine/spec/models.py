@@ -192,6 +192,8 @@ class ScenarioBase(Frozen):
     gravity: float = Field(9.81, ge=0, description="Gravitational acceleration along -z [m/s^2].")
     numerics: Numerics = Field(default_factory=Numerics, description="Numerical settings.")
     probes: list[Probe] = Field(default_factory=list, description="Points recorded every step.")
+    outflow: bool = Field(False, description="True: a particle leaving the domain is taken out of the "
+                          "simulation (kind 3, counted in metrics); False: it stops the run as `escaped`.")
 
     def vector(self, v: Vector | None, name: str) -> tuple[float, float, float]:
         """A spec vector as (x, y, z) [same unit]; 2D vectors (x, z) get y = 0."""
@@ -285,6 +287,8 @@ class WaterjetSpec(ScenarioBase):
     particle_spacing: float = Field(1.0e-4, gt=0, description="Lattice spacing dx [m].")
     end_time: float = Field(4.0e-5, gt=0, description="Simulated time to reach [s].")
     output_interval: float = Field(5.0e-6, gt=0, description="Simulated time between snapshots [s].")
+    outflow: bool = Field(True, description="True: splash and fragments leaving the domain are taken out "
+                          "(kind 3, counted in metrics); False: they stop the run as `escaped`.")
     nozzle_diameter: float = Field(1.0e-3, gt=0, description="Nozzle (jet) diameter d [m] (paper 000: 1 mm).")
     driving_pressure: float | None = Field(
         30.0e6, gt=0, description="Pump pressure p [Pa] (paper 000: 30 MPa); the jet speed is "

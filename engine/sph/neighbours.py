@@ -14,7 +14,7 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, parallel_kernel, prange, serial
-from engine.particles.fields import GPLANE, POS
+from engine.particles.fields import DYNAMIC, GPLANE, KIND, OUTFLOW, POS
 
 CELLS_PER_SUPPORT = 2  # cell side = support radius / 2 = h
 
@@ -65,13 +65,17 @@ def cell_index(real, i, grid):
 
 
 @parallel_kernel
-def _bin(real, ints, n, grid, cells, drop_ghosts, flags):
+def _bin(real, ints, n, grid, cells, drop_ghosts, outflow, flags):
     n_cells = grid.start.size - 1
     for i in prange(n):
         c = cell_index(real, i, grid)
         if c < 0:
-            flags[errors.ESCAPED] = 1
-            c = n_cells  # kept, in an overflow bin after every cell
+            c = n_cells  # kept, in an overflow bin after every cell, outside every neighbour search
+            if ints[KIND, i] != OUTFLOW:
+                if outflow and ints[KIND, i] == DYNAMIC:
+                    ints[KIND, i] = OUTFLOW
+                else:
+                    flags[errors.ESCAPED] = 1
         if drop_ghosts and ints[GPLANE, i] >= 0:
             c = n_cells + 1  # discarded
         cells[i] = c
@@ -109,13 +113,14 @@ def _permute(src, dst, order, n):
 
 
 @serial
-def sort_by_cell(real, ints, real_out, ints_out, n, grid, drop_ghosts, scratch_cells, scratch_order,
+def sort_by_cell(real, ints, real_out, ints_out, n, grid, drop_ghosts, outflow, scratch_cells, scratch_order,
                  scratch_counts, flags):
     """Bin particles [0, n) and write them reordered by cell into real_out/ints_out; returns the count kept.
 
-    Ghosts (ghost_plane >= 0) are dropped when `drop_ghosts`. Escaped particles raise errors.ESCAPED.
+    Ghosts (ghost_plane >= 0) are dropped when `drop_ghosts`. A dynamic particle outside the grid becomes
+    OUTFLOW when `outflow`, else raises errors.ESCAPED.
     """
-    _bin(real, ints, n, grid, scratch_cells, drop_ghosts, flags)
+    _bin(real, ints, n, grid, scratch_cells, drop_ghosts, outflow, flags)
     kept = _counting_order(scratch_cells, n, grid, scratch_order, scratch_counts)
     _permute(real, real_out, scratch_order, kept)
     _permute(ints, ints_out, scratch_order, kept)

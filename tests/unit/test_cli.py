@@ -84,3 +84,18 @@ def test_schema_and_examples_commands(tmp_path):
     target = tmp_path / "x.toml"
     assert _jetsph("examples", "tiny_tank_2d", "--write", str(target)).returncode == 0
     assert target.read_text() == example_path("tiny_tank_2d").read_text()
+
+
+def test_outflow_takes_escaping_particles_out_instead_of_stopping(tmp_path):
+    # The body of the escape test above, with outflow on: the run finishes, mass leaves the count.
+    spec = {"particle_spacing": 0.01, "end_time": 0.2, "output_interval": 0.1, "gravity": 0.0, "outflow": True,
+            "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
+            "bodies": [{"lower": [0, 0], "upper": [0.05, 0.05], "velocity": [2.0, 0.0]}],
+            "domain": {"lower": [-0.1, -0.1], "upper": [0.2, 0.2]}}
+    path = tmp_path / "s.json"
+    path.write_text(json.dumps(spec))
+    proc = _jetsph("run", str(path), "--out", str(tmp_path / "r"))
+    assert proc.returncode == 0, proc.stderr
+    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    assert metrics["run"]["outflow_particles"] == 25  # every particle of the 5 x 5 body has left
+    assert metrics["scenario"]["total_mass_kg"] == 0.0

@@ -31,7 +31,7 @@ def _sorted(points, dim, support):
     grid = make_grid(np.zeros(3) - 0.01, np.ones(3) + 0.01, support, dim)
     real2, ints2 = np.empty_like(real), np.empty_like(ints)
     flags = errors.new_flags()
-    kept = sort_by_cell(real, ints, real2, ints2, n, grid, True, np.empty(n, np.int64), np.empty(n, np.int64),
+    kept = sort_by_cell(real, ints, real2, ints2, n, grid, True, False, np.empty(n, np.int64), np.empty(n, np.int64),
                         np.empty(grid.start.size + 1, np.int64), flags)
     return real2, kept, grid, flags
 
