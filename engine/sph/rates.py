@@ -32,6 +32,8 @@ from engine.particles.fields import (ACC, DENERGY, DRHO, DSDEV, DSTRAIN, DYNAMIC
 from engine.physics.elasticity import full_tensor, jaumann_rate
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import neighbour_rows
+from engine.sph.pair_terms import (artificial_viscosity, density_diffusion, fracture_repulsion,
+                                   laminar_viscosity)
 
 BLOCK = 64  # particles per parallel work item (scratch arrays are per block)
 
@@ -60,7 +62,6 @@ def compute_rates_pairwise(real, ints, n, grid, table, art_stress, prm):
 @inline
 def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, s_full, ds):
     h = prm.h
-    eta2 = 0.01 * h * h
     row_i = table[ints[MAT, i]]
     solid_i = row_i[M.IS_SOLID] > 0.0
     failed_i = ints[FAILED, i] != 0
@@ -104,15 +105,7 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
                 div_term += rho_i * vol_j * vdotg
             else:
                 div_term += m_j * vdotg  # paper 000 eq. 11
-            # artificial viscosity, paper 000 eqs. 16-18
-            vr = vx * dx + vy * dy + vz * dz
-            pi_ij = 0.0
-            if vr < 0.0:
-                lam = h * vr / (r2 + eta2)
-                alpha = 0.5 * (row_i[M.ALPHA] + row_j[M.ALPHA])
-                beta = 0.5 * (row_i[M.BETA] + row_j[M.BETA])
-                c_bar = 0.5 * (row_i[M.SOUND] + row_j[M.SOUND])
-                pi_ij = (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
+            pi_ij = artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j)
             # momentum, paper 000 eq. 12 with sigma = -P I + s: isotropic part first, deviatoric if solid
             iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij
             # Pore water against rock, paper 000 eq. 16: the pore-water pressure acts on rock particle i as
@@ -158,16 +151,14 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
             if fluid_pair and no_slip_j and row_i[M.VISC] > 0.0:  # Morris et al. 1997, paper 004 eq. 32
                 if wall_j:
                     vx, vy, vz = vxi - real[VBC, j], vyi - real[VBC + 1, j], vzi - real[VBC + 2, j]
-                visc = m_j * (row_i[M.VISC] + row_j[M.VISC]) / (rho_i * rho_j) * f * r2 / (r2 + eta2)
+                visc = laminar_viscosity(f, r2, h, m_j, row_i[M.VISC], row_j[M.VISC], rho_i, rho_j)
                 ax += visc * vx
                 ay += visc * vy
                 az += visc * vz
             if fluid_pair and not wall_j and ints[MAT, j] == ints[MAT, i]:
-                if prm.density_diffusion > 0.0:  # delta-SPH with the hydrostatic correction
-                    dp_h = row_i[M.RHO0] * prm.gravity * (zi - real[POS + 2, j])
-                    rho_h = dp_h / (row_i[M.SOUND] * row_i[M.SOUND])  # Tait to first order in dp / B
-                    drho += (prm.density_diffusion * h * row_i[M.SOUND] * 2.0 * (rho_j - rho_i - rho_h)
-                             * (-f) * r2 / (r2 + eta2) * vol_j)
+                if prm.density_diffusion > 0.0:
+                    drho += density_diffusion(prm.density_diffusion, h, row_i[M.SOUND], row_i[M.RHO0],
+                                              prm.gravity, dz, rho_i, rho_j, f, r2, vol_j)
                 if prm.xsph_epsilon > 0.0:
                     w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
                     sx -= w * vx
@@ -180,9 +171,8 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
                     grad_v[a, 1] += vol_j * va * gy
                     grad_v[a, 2] += vol_j * va * gz
                 if solid_j and prm.repulsion_strength > 0.0 and r < prm.repulsion_range:
-                    if failed_i != (ints[FAILED, j] != 0):  # paper 000 eq. 19, q1 = 4, q2 = 2
-                        ratio2 = (prm.repulsion_range / r) ** 2
-                        push = prm.repulsion_strength * (ratio2 * ratio2 - ratio2) / r2
+                    if failed_i != (ints[FAILED, j] != 0):
+                        push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)
                         ax += push * dx
                         ay += push * dy
                         az += push * dz
