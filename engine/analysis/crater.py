@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from engine.io.files import write_csv
-from engine.particles.fields import DYNAMIC
+from engine.particles.fields import DYNAMIC, OUTFLOW
 
 REMOVAL_DISPLACEMENT = 0.5  # removed: failed and moved more than this many spacings from its site [-]
 
@@ -72,7 +72,7 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
     materials = sim.state.materials
     rock_id = materials.id_of("rock")
     mat, kind = sim.field("material_id"), sim.field("kind")
-    rock = (mat == rock_id) & (kind == DYNAMIC)
+    rock = (mat == rock_id) & ((kind == DYNAMIC) | (kind == OUTFLOW))  # fragments that left count too
     dx, dim = spec.particle_spacing, spec.dimension
     pos, pos0 = sim.field("position")[rock], sim.field("initial_position")[rock]
     failed, mass = sim.field("failed")[rock], sim.field("mass")[rock]

@@ -1,6 +1,9 @@
 """Crater metric definitions (engine/analysis/crater.py) on a hand-made 2D half model (dx = 1)."""
 from __future__ import annotations
 
+import tempfile
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -35,3 +38,27 @@ def test_stress_invariants():
     vm, s1 = stress_invariants(np.array([1.0e6]), sdev)
     assert vm[0] == pytest.approx(np.sqrt(3.0) * 2.0e6)
     assert s1[0] == pytest.approx(1.0e6)  # principal values -1 +/- 2 MPa
+
+
+def test_rock_that_left_through_the_outflow_still_counts_as_removed():
+    """A failed fragment taken out of the domain (kind OUTFLOW) is removed rock, not lost rock."""
+    from types import SimpleNamespace
+
+    from engine.analysis.crater import waterjet_metrics
+    from engine.particles.fields import DYNAMIC, OUTFLOW
+    from engine.spec import parse_spec
+
+    spec = parse_spec({"scenario": "waterjet", "jet_velocity": 200.0, "driving_pressure": None})
+    dx = spec.particle_spacing
+    pos0 = np.array([[0.5 * dx, 0.0, -0.5 * dx], [1.5 * dx, 0.0, -0.5 * dx]])
+    pos = pos0.copy()
+    pos[0, 2] = 1.0  # far above the surface: left the domain
+    fields = {"material_id": np.array([1, 1]), "kind": np.array([OUTFLOW, DYNAMIC]), "position": pos,
+              "initial_position": pos0, "failed": np.array([1, 0]), "mass": np.full(2, 2000 * dx * dx),
+              "pressure": np.zeros(2), "deviatoric_stress": np.zeros((2, 6)), "phase": np.zeros(2, int)}
+    materials = SimpleNamespace(id_of=lambda name: {"water": 0, "rock": 1}[name])
+    state = SimpleNamespace(materials=materials, resolved={})
+    sim = SimpleNamespace(state=state, field=lambda name: fields.get(name, np.zeros(2)))  # other fields 0
+    out = waterjet_metrics(spec, sim, [], ["time"], Path(tempfile.mkdtemp()))
+    assert out["removed_particles"] == 1
+    assert out["excavated_ratio_percent"] == pytest.approx(50.0)
