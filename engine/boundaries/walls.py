@@ -14,6 +14,7 @@ from engine.particles import materials as M
 from engine.particles.fields import DYNAMIC, KIND, MASS, MAT, POS, PRES, RHO, VBC, VEL, WALL
 from engine.sph.kernels import kernel_value
 from engine.sph.neighbours import neighbour_rows
+from engine.sph.rates import BLOCK
 from engine.physics import eos
 
 
@@ -29,40 +30,46 @@ def density_in_eos(p, row):
 def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
     """Pressure, viscous velocity, and the density and mass (EOS of the most weighted neighbour) of every
     wall particle in [0, n)."""
-    for w in prange(n):
-        if ints[KIND, w] != WALL:
-            continue
-        ranges = np.empty((2, 25), dtype=np.int64)
-        xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
-        n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
-        w_sum = p_sum = w_best = 0.0
-        mat = ints[MAT, w]
-        vx = vy = vz = 0.0
-        for rr in range(n_ranges):
-            for f in range(ranges[0, rr], ranges[1, rr]):
-                if ints[KIND, f] != DYNAMIC:
-                    continue
-                dx, dy, dz = xw - real[POS, f], yw - real[POS + 1, f], zw - real[POS + 2, f]
-                r2 = dx * dx + dy * dy + dz * dz
-                if r2 >= prm.support * prm.support:
-                    continue
-                wgt = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma)
-                w_sum += wgt
-                # gravity (0, 0, -g) . r_wf
-                p_sum += (real[PRES, f] - prm.gravity * dz * real[RHO, f]) * wgt
-                if wgt > w_best:  # the wall takes the EOS of its most weighted neighbour
-                    w_best, mat = wgt, ints[MAT, f]
-                vx += real[VEL, f] * wgt
-                vy += real[VEL + 1, f] * wgt
-                vz += real[VEL + 2, f] * wgt
-        if w_sum > 0.0:
-            real[PRES, w] = max(p_sum / w_sum, 0.0)  # a wall pushes, never pulls fluid (no tension)
-            real[RHO, w] = density_in_eos(real[PRES, w], table[mat])
-            real[VBC, w] = -vx / w_sum
-            real[VBC + 1, w] = -vy / w_sum
-            real[VBC + 2, w] = -vz / w_sum
-        else:
-            real[PRES, w] = 0.0
-            real[RHO, w] = table[mat, M.RHO0]
-            real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0
-        real[MASS, w] = real[RHO, w] * prm.particle_volume
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        ranges = np.empty((2, 25), dtype=np.int64)  # scratch per block, not per particle
+        for w in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if ints[KIND, w] == WALL:
+                _extrapolate_wall(real, ints, w, grid, table, prm, ranges)
+
+
+@inline
+def _extrapolate_wall(real, ints, w, grid, table, prm, ranges):
+    """One wall particle's pressure, viscous velocity, density and mass."""
+    xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
+    n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
+    w_sum = p_sum = w_best = 0.0
+    mat = ints[MAT, w]
+    vx = vy = vz = 0.0
+    for rr in range(n_ranges):
+        for f in range(ranges[0, rr], ranges[1, rr]):
+            if ints[KIND, f] != DYNAMIC:
+                continue
+            dx, dy, dz = xw - real[POS, f], yw - real[POS + 1, f], zw - real[POS + 2, f]
+            r2 = dx * dx + dy * dy + dz * dz
+            if r2 >= prm.support * prm.support:
+                continue
+            wgt = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma)
+            w_sum += wgt
+            # gravity (0, 0, -g) . r_wf
+            p_sum += (real[PRES, f] - prm.gravity * dz * real[RHO, f]) * wgt
+            if wgt > w_best:  # the wall takes the EOS of its most weighted neighbour
+                w_best, mat = wgt, ints[MAT, f]
+            vx += real[VEL, f] * wgt
+            vy += real[VEL + 1, f] * wgt
+            vz += real[VEL + 2, f] * wgt
+    if w_sum > 0.0:
+        real[PRES, w] = max(p_sum / w_sum, 0.0)  # a wall pushes, never pulls fluid (no tension)
+        real[RHO, w] = density_in_eos(real[PRES, w], table[mat])
+        real[VBC, w] = -vx / w_sum
+        real[VBC + 1, w] = -vy / w_sum
+        real[VBC + 2, w] = -vz / w_sum
+    else:
+        real[PRES, w] = 0.0
+        real[RHO, w] = table[mat, M.RHO0]
+        real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0
+    real[MASS, w] = real[RHO, w] * prm.particle_volume

@@ -47,19 +47,32 @@ def test_invalid_spec_exits_2_naming_the_field(tmp_path):
     assert "particle_spacing" in proc.stderr and "greater than 0" in proc.stderr
 
 
-def test_unstable_run_exits_3_with_a_named_reason(tmp_path):
-    # A body thrown out of its small escape box leaves the domain: named reason "escaped", files kept.
+def _run_escaping_body(tmp_path, **extra):
+    """A 5 x 5 water body thrown out of its small escape box; returns (exit code, stderr, metrics)."""
     spec = {"particle_spacing": 0.01, "end_time": 0.5, "output_interval": 0.1, "gravity": 0.0,
             "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
             "bodies": [{"lower": [0, 0], "upper": [0.05, 0.05], "velocity": [2.0, 0.0]}],
-            "domain": {"lower": [-0.1, -0.1], "upper": [0.2, 0.2]}}
+            "domain": {"lower": [-0.1, -0.1], "upper": [0.2, 0.2]}, **extra}
     path = tmp_path / "s.json"
     path.write_text(json.dumps(spec))
     proc = _jetsph("run", str(path), "--out", str(tmp_path / "r"))
-    assert proc.returncode == 3, proc.stderr
-    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
+    return proc.returncode, proc.stderr, json.loads((tmp_path / "r" / "metrics.json").read_text())
+
+
+def test_unstable_run_exits_3_with_a_named_reason(tmp_path):
+    # The body leaves the domain: named reason "escaped", files kept.
+    code, stderr, metrics = _run_escaping_body(tmp_path)
+    assert code == 3, stderr
     assert metrics["run"]["reason"].startswith("escaped")
     assert (tmp_path / "r" / "result.h5").exists()
+
+
+def test_outflow_takes_escaping_particles_out_instead_of_stopping(tmp_path):
+    # The same body with outflow on: the run finishes and the mass leaves the count.
+    code, stderr, metrics = _run_escaping_body(tmp_path, outflow=True)
+    assert code == 0, stderr
+    assert metrics["run"]["outflow_particles"] == 25  # every particle of the 5 x 5 body has left
+    assert metrics["scenario"]["total_mass_kg"] == 0.0
 
 
 def test_resume_continues_to_the_end(tmp_path):
@@ -84,18 +97,3 @@ def test_schema_and_examples_commands(tmp_path):
     target = tmp_path / "x.toml"
     assert _jetsph("examples", "tiny_tank_2d", "--write", str(target)).returncode == 0
     assert target.read_text() == example_path("tiny_tank_2d").read_text()
-
-
-def test_outflow_takes_escaping_particles_out_instead_of_stopping(tmp_path):
-    # The body of the escape test above, with outflow on: the run finishes, mass leaves the count.
-    spec = {"particle_spacing": 0.01, "end_time": 0.2, "output_interval": 0.1, "gravity": 0.0, "outflow": True,
-            "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
-            "bodies": [{"lower": [0, 0], "upper": [0.05, 0.05], "velocity": [2.0, 0.0]}],
-            "domain": {"lower": [-0.1, -0.1], "upper": [0.2, 0.2]}}
-    path = tmp_path / "s.json"
-    path.write_text(json.dumps(spec))
-    proc = _jetsph("run", str(path), "--out", str(tmp_path / "r"))
-    assert proc.returncode == 0, proc.stderr
-    metrics = json.loads((tmp_path / "r" / "metrics.json").read_text())
-    assert metrics["run"]["outflow_particles"] == 25  # every particle of the 5 x 5 body has left
-    assert metrics["scenario"]["total_mass_kg"] == 0.0
