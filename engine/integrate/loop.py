@@ -9,7 +9,8 @@ rates (one force evaluation per step):
   3. neighbours: counting sort by cell (ghosts dropped), symmetry ghosts appended, sorted again
   4. pressure from density (EOS), artificial stress; wall pressure and velocity extrapolated
   5. rates(n+1): continuity, momentum, energy, stress rate
-  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); failure criteria
+  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); absorbing layers damp
+     v; failure criteria
   7. dt for the next step from the CFL, force and viscous limits; stability flags
   8. diagnostics and probes sampled every `sample_interval` of simulated time
 """
@@ -21,6 +22,7 @@ import numpy as np
 
 from engine._jit import parallel_kernel, prange, serial
 from engine.analysis.diagnostics import interpolate_probes, reduce_totals
+from engine.boundaries.absorbing import damp_absorbing_layers
 from engine.boundaries.inflow import advance_inflow
 from engine.boundaries.symmetry import add_symmetry_ghosts
 from engine.boundaries.walls import extrapolate_walls_pairwise
@@ -60,6 +62,12 @@ class Geometry(NamedTuple):
     inflow_direction: np.ndarray  # (3,) unit jet direction
     inflow_buffer_length: float  # buffer length along the jet [m]
     inflow_stop_time: float  # no refill after this time [s]
+    absorb_axis: np.ndarray  # (n_layers,) int64 axis index of each absorbing layer's face normal
+    absorb_face: np.ndarray  # (n_layers,) face coordinate [m]
+    absorb_inward: np.ndarray  # (n_layers,) +1: the model lies at larger coordinates than the face, else -1
+    absorb_thickness: np.ndarray  # (n_layers,) [m]
+    absorb_strength: np.ndarray  # (n_layers,) k of engine.boundaries.absorbing [-]
+    absorb_mask: np.ndarray  # (n_layers, n_materials) int64: 1 where the layer damps that material
 
 
 def no_inflow() -> dict:
@@ -146,6 +154,7 @@ def advance(bufs, grid, table, prm, geo, t_stop, max_steps, sample_interval, clo
             cur_i, alt_i = alt_i, cur_i
             swapped = not swapped
         kick_pointwise(cur_r, cur_i, n, dt)
+        damp_absorbing_layers(cur_r, cur_i, n, table, geo, dt)
         clock[T] += dt
         apply_failure_pointwise(cur_r, cur_i, n, table, clock[T])
         counters[STEPS] += 1

@@ -71,4 +71,4 @@ def build_custom(spec: CustomSpec) -> InitialState:
         if dim == 2:
             domain[0][1], domain[1][1] = -1.0, 1.0
     return assemble(spec, blocks, materials, planes=planes, domain=domain,
-                    resolved={"reference_velocity_m_s": v_ref})
+                    resolved={"reference_velocity_m_s": v_ref}, absorbing=spec.absorbing_layers)

@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine import errors
+from engine.boundaries.absorbing import layer_arrays
 from engine.integrate.loop import Buffers, Geometry, no_inflow
 from engine.particles import materials as M
 from engine.particles.fields import DYNAMIC, WALL
@@ -84,11 +85,12 @@ def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[
 def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: MaterialTable, *,
              planes: list[tuple[int, float]], domain: tuple[np.ndarray, np.ndarray] | None,
              extra_capacity: int = 0, repulsion=(0.0, 0.0), resolved: dict | None = None,
-             inflow: dict | None = None) -> InitialState:
+             inflow: dict | None = None, absorbing: list | None = None) -> InitialState:
     """Pack particle blocks into buffers sized for ghosts and `extra_capacity` more particles.
 
     `inflow` gives the Geometry inflow fields (see engine.integrate.loop.no_inflow) of a nozzle whose
-    buffer particles are blocks of kind INFLOW moving at the jet velocity."""
+    buffer particles are blocks of kind INFLOW moving at the jet velocity; `absorbing` lists the spec's
+    AbsorbingLayer models (engine.boundaries.absorbing)."""
     points = np.concatenate([b.points for b in blocks])
     n = len(points)
     support = SUPPORT * spec.numerics.smoothing_ratio * spec.particle_spacing
@@ -122,7 +124,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
     probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
     geometry = Geometry(plane_axis=np.array([a for a, _ in planes], dtype=np.int64),
                         plane_position=np.array([p for _, p in planes], dtype=np.float64), probes=probes,
-                        **(inflow or no_inflow()))
+                        **(inflow or no_inflow()), **layer_arrays(absorbing or [], materials.names))
     info = {"smoothing_length_m": prm.h, "particles": n, "dynamic_particles": int(sum(
         len(b.points) for b in blocks if b.kind == DYNAMIC)), "wall_particles": int(sum(
             len(b.points) for b in blocks if b.kind == WALL)), "capacity": capacity,

@@ -20,7 +20,7 @@ from engine.particles.materials import build_material_table
 from engine.physics import eos
 from engine.scenarios import geometry as geo
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
-from engine.spec.models import FluidMaterial, WaterjetSpec
+from engine.spec.models import AbsorbingLayer, FluidMaterial, WaterjetSpec
 from engine.sph.kernels import SUPPORT
 
 BUFFER_SUPPORTS = 2  # nozzle buffer length in kernel supports (the released front sees a full support)
@@ -96,6 +96,15 @@ def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
+def _absorbing_layers(spec: WaterjetSpec, half: float, depth: float) -> list[AbsorbingLayer]:
+    """Sponge layers of the rock at the far side(s) x (and y) = half width and the bottom z = -depth."""
+    if spec.absorbing_thickness <= 0.0:
+        return []
+    faces = [("x", "upper", half), ("z", "lower", -depth)] + ([("y", "upper", half)] if spec.dimension == 3 else [])
+    return [AbsorbingLayer(axis=a, side=side, face=face, thickness=spec.absorbing_thickness, materials=["rock"])
+            for a, side, face in faces]
+
+
 def build_waterjet(spec: WaterjetSpec) -> InitialState:
     """Particle set of a waterjet spec."""
     dx, dim = spec.particle_spacing, spec.dimension
@@ -153,7 +162,8 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
                        "initial_pore_pressure_pa": sat.initial_pore_pressure},
     }
     state = assemble(spec, blocks, materials, planes=planes, domain=_domain(spec, jet),
-                     extra_capacity=released, repulsion=repulsion, resolved=resolved, inflow=inflow)
+                     extra_capacity=released, repulsion=repulsion, resolved=resolved, inflow=inflow,
+                     absorbing=_absorbing_layers(spec, half, depth))
     probe = np.array([[0.0, 0.0, 0.0]])  # the impact point on the original surface, on the axis
     state.geometry = state.geometry._replace(probes=np.concatenate([state.geometry.probes, probe]))
     state.probe_names = [*state.probe_names, "impact"]

@@ -156,6 +156,21 @@ class Probe(Frozen):
     position: Vector = Field(description="Probe position [m].")
 
 
+class AbsorbingLayer(Frozen):
+    """A non-reflecting boundary: a sponge layer inside a face of the model that lets waves out
+    (engine.boundaries.absorbing). Put it in front of a wall to keep the static support."""
+
+    axis: Literal["x", "y", "z"] = Field(description="Normal axis of the face (y only in 3D).")
+    side: Literal["lower", "upper"] = Field(description="'lower': the face bounds the model from below on "
+                                            "`axis` (the layer lies above it); 'upper': from above.")
+    face: float = Field(description="Coordinate of the face [m].")
+    thickness: float = Field(gt=0, description="Layer thickness L [m]; make it at least one wave-pulse length.")
+    strength: float = Field(3.0, gt=0, le=100, description="k [-]: peak damping rate k c / L at the face "
+                            "(c: P-wave speed normal, S-wave speed tangential to it); 3 matches the Lysmer-"
+                            "Kuhlemeyer dashpot rho c per unit area, larger values reflect like a clamped end.")
+    materials: list[str] = Field(default_factory=list, description="Names of the damped materials; empty: all.")
+
+
 class Domain(Frozen):
     """Box outside which a particle counts as escaped (a stability stop)."""
 
@@ -214,6 +229,8 @@ class CustomSpec(ScenarioBase):
     walls: list[Wall] = Field(default_factory=list, description="Fixed boundary-particle regions.")
     symmetry_planes: list[SymmetryPlane] = Field(default_factory=list, description="Mirror planes.")
     domain: Domain | None = Field(None, description="Escape box; None: geometry bounds plus 50 % margin.")
+    absorbing_layers: list[AbsorbingLayer] = Field(default_factory=list,
+                                                   description="Non-reflecting (sponge) layers at faces.")
 
     @model_validator(mode="after")
     def _check(self) -> "CustomSpec":
@@ -239,6 +256,12 @@ class CustomSpec(ScenarioBase):
                 raise ValueError(f"{name}: lower corner must be below the upper corner in every axis")
         if self.dimension == 2 and any(p.axis == "y" for p in self.symmetry_planes):
             raise ValueError("symmetry_planes: axis 'y' needs dimension 3")
+        for k, layer in enumerate(self.absorbing_layers):
+            if self.dimension == 2 and layer.axis == "y":
+                raise ValueError(f"absorbing_layers.{k}.axis: 'y' needs dimension 3")
+            unknown = sorted(set(layer.materials) - set(self.materials))
+            if unknown:
+                raise ValueError(f"absorbing_layers.{k}.materials: unknown {unknown}; defined: {sorted(self.materials)}")
         if self.output_interval > self.end_time:
             raise ValueError("output_interval: must not exceed end_time")
         return self
@@ -308,6 +331,10 @@ class WaterjetSpec(ScenarioBase):
                                      "(square in 3D); None: 8 nozzle diameters.")
     rock_depth: float | None = Field(None, gt=0, description="Depth of the rock block below the surface [m]; "
                                      "None: 5 nozzle diameters.")
+    absorbing_thickness: float = Field(0.0, ge=0, description="Thickness [m] of the non-reflecting (sponge) "
+                                       "layer inside the block's far side(s) and bottom, in front of the walls, "
+                                       "so the impact's stress waves leave as from a semi-infinite rock; 0: "
+                                       "the walls reflect them.")
     rock: str = Field("kimachi_sandstone", description="Name of an elastic material preset (jetsph presets).")
     rock_overrides: dict[str, float | str | dict] = Field(
         default_factory=dict, description="Fields of the rock preset to override (SI, e.g. young_modulus).")
@@ -358,6 +385,8 @@ class WaterjetSpec(ScenarioBase):
             raise ValueError("rock_width: must be at least 2 nozzle diameters")
         if self.resolved_rock_depth < 6.0 * dx:
             raise ValueError("rock_depth: must be at least 6 particle spacings")
+        if self.absorbing_thickness >= 0.5 * min(0.5 * self.resolved_rock_width, self.resolved_rock_depth):
+            raise ValueError("absorbing_thickness: must be under half the rock depth and a quarter of its width")
         v = self.resolved_jet_velocity
         if v > 2000.0:
             raise ValueError(f"jet speed {v:.0f} m/s: above 2000 m/s is outside this model (hypervelocity)")

@@ -38,6 +38,17 @@ def test_cross_field_errors_name_the_field():
     assert "bodies.0.lower" in reasons
 
 
+def test_absorbing_layer_errors_name_the_field():
+    layer = {"axis": "y", "side": "upper", "face": 0.1, "thickness": 0.01}
+    reasons = " ".join(_fields({**BASE, "absorbing_layers": [layer]}).values())
+    assert "absorbing_layers.0.axis" in reasons
+    reasons = " ".join(_fields({**BASE, "absorbing_layers": [{**layer, "axis": "x", "materials": ["lava"]}]}).values())
+    assert "absorbing_layers.0.materials" in reasons
+    assert "absorbing_layers.0.thickness" in _fields({**BASE, "absorbing_layers": [{**layer, "thickness": 0}]})
+    reasons = " ".join(_fields({"scenario": "waterjet", "absorbing_thickness": 3e-3}).values())
+    assert "absorbing_thickness" in reasons
+
+
 def test_overrides_use_dotted_paths_and_json_values():
     data = apply_overrides(BASE, ["end_time=0.5", "bodies.0.material=\"water\"", "numerics.kernel=wendland_c2"])
     spec = parse_spec(data)

@@ -1,0 +1,65 @@
+"""Non-reflecting boundaries: absorbing layers that let stress waves out through a face of the model.
+
+A semi-infinite rock (paper 000's block is far larger than its hole; paper 001's stress waves must leave
+the model) is cut to a finite block; its cut faces must not reflect. Behind a face, inside a layer of
+thickness L, the velocity component normal to the face decays at the rate
+    zeta_n(d) = k c_P / L (1 - d / L)^2,   0 <= d <= L the distance from the face into the model,
+and the tangential ones at the same rate with the shear-wave speed c_S = sqrt(G / rho) (zero for fluids),
+applied exactly as v *= exp(-zeta dt) after each step (stable for any dt). The layer is a dashpot spread
+over L: its damping per unit face area, rho int zeta dd = k rho c / 3, equals the Lysmer & Kuhlemeyer
+(1969, J. Eng. Mech. Div. ASCE 95) viscous boundary rho c_P (normal), rho c_S (tangential), which absorbs a
+normally incident plane wave exactly, when k = 3; the quadratic ramp keeps the impedance change smooth.
+Much stiffer layers (k >> 3) act as a clamped end and reflect again. Static loads are untouched (zeta
+multiplies velocity), so walls behind the layer still hold the block.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from engine._jit import parallel_kernel, prange
+from engine.particles import materials as M
+from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, POS, VEL
+
+AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def layer_arrays(layers, material_names: tuple[str, ...]) -> dict:
+    """Geometry fields of the time loop for a list of spec AbsorbingLayer (names -> material mask)."""
+    mask = np.zeros((len(layers), max(len(material_names), 1)), dtype=np.int64)
+    for k, layer in enumerate(layers):
+        for m, name in enumerate(material_names):
+            mask[k, m] = 1 if (not layer.materials or name in layer.materials) else 0
+    return {"absorb_axis": np.array([AXES[l.axis] for l in layers], dtype=np.int64),
+            "absorb_face": np.array([l.face for l in layers], dtype=np.float64),
+            "absorb_inward": np.array([1.0 if l.side == "lower" else -1.0 for l in layers], dtype=np.float64),
+            "absorb_thickness": np.array([l.thickness for l in layers], dtype=np.float64),
+            "absorb_strength": np.array([l.strength for l in layers], dtype=np.float64),
+            "absorb_mask": mask}
+
+
+@parallel_kernel
+def damp_absorbing_layers(real, ints, n, table, geo, dt):
+    """Damp the velocity of every dynamic, non-ghost particle inside an absorbing layer."""
+    n_layers = geo.absorb_axis.size
+    if n_layers == 0:
+        return
+    for i in prange(n):
+        if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+            continue
+        mat = ints[MAT, i]
+        row = table[mat]
+        c_shear = math.sqrt(row[M.SHEAR] / row[M.RHO0])
+        for k in range(n_layers):
+            thickness = geo.absorb_thickness[k]
+            axis = geo.absorb_axis[k]
+            depth = geo.absorb_inward[k] * (real[POS + axis, i] - geo.absorb_face[k])
+            if geo.absorb_mask[k, mat] == 0 or depth >= thickness:
+                continue
+            ramp = 1.0 - max(depth, 0.0) / thickness
+            rate = geo.absorb_strength[k] / thickness * ramp * ramp * dt
+            normal = math.exp(-rate * row[M.SOUND])
+            tangential = math.exp(-rate * c_shear)
+            for a in range(3):
+                real[VEL + a, i] *= normal if a == axis else tangential
