@@ -6,7 +6,7 @@ import numpy as np
 from engine._jit import parallel_kernel, prange
 from engine.particles import materials as M
 from engine.particles.fields import (ACC, ACC_PREV, DENERGY, DRHO, DRHO_PREV, DSDEV, DSDEV_PREV, DSTRAIN, DYNAMIC,
-                                     ENERGY, FAILED, GPLANE, KIND, MAT, POS, PRES, RHO, SDEV, STRAIN, VEL,
+                                     ENERGY, FAILED, GPLANE, HELD, KIND, MAT, POS, PRES, RHO, SDEV, STRAIN, VEL,
                                      XSPH)
 from engine.physics import eos
 from engine.physics.elasticity import artificial_stress, full_tensor
@@ -45,10 +45,12 @@ def kick_drift_pointwise(real, ints, n, dt):
     for i in prange(n):
         if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
             continue
+        moves = ints[HELD, i] == 0  # a held (clamped) particle keeps its position and velocity
         for a in range(3):
-            real[POS + a, i] += dt * (real[VEL + a, i] + 0.5 * dt * real[ACC + a, i] + real[XSPH + a, i])
             real[ACC_PREV + a, i] = real[ACC + a, i]
-            real[VEL + a, i] += dt * real[ACC + a, i]
+            if moves:
+                real[POS + a, i] += dt * (real[VEL + a, i] + 0.5 * dt * real[ACC + a, i] + real[XSPH + a, i])
+                real[VEL + a, i] += dt * real[ACC + a, i]
         real[DRHO_PREV, i] = real[DRHO, i]
         real[RHO, i] += dt * real[DRHO, i]
         for k in range(6):
@@ -65,8 +67,9 @@ def kick_pointwise(real, ints, n, dt):
     for i in prange(n):
         if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
             continue
-        for a in range(3):
-            real[VEL + a, i] += 0.5 * dt * (real[ACC + a, i] - real[ACC_PREV + a, i])
+        if ints[HELD, i] == 0:
+            for a in range(3):
+                real[VEL + a, i] += 0.5 * dt * (real[ACC + a, i] - real[ACC_PREV + a, i])
         real[RHO, i] += 0.5 * dt * (real[DRHO, i] - real[DRHO_PREV, i])
         for k in range(6):
             real[SDEV + k, i] += 0.5 * dt * (real[DSDEV + k, i] - real[DSDEV_PREV + k, i])

@@ -56,6 +56,7 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("failed", 1, np.int32, "-", True),
     FieldDef("phase", 1, np.int32, "-", True),  # 0, or PORE_WATER for the rock's pore water
     FieldDef("wall_condition", 1, np.int32, "-", False),  # NO_SLIP or FREE_SLIP (wall particles)
+    FieldDef("held", 1, np.int32, "-", False),  # 1: a clamped solid particle (stress evolves, never moves)
     FieldDef("ghost_plane", 1, np.int32, "-", False, False),  # symmetry plane of a ghost
 )
 
@@ -115,4 +116,5 @@ KIND = ROW["kind"]
 FAILED = ROW["failed"]
 PHASE = ROW["phase"]
 WALLCOND = ROW["wall_condition"]
+HELD = ROW["held"]
 GPLANE = ROW["ghost_plane"]

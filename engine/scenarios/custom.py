@@ -62,7 +62,8 @@ def build_custom(spec: CustomSpec) -> InitialState:
         density = None
         if row[M.IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts):
             density = hydrostatic_density(pts, pts[:, 2].max() + 0.5 * dx, row, spec.gravity)
-        blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density))
+        blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density,
+                                    held=body.held))
         placed = np.concatenate([placed, pts])
     planes = [(AXES[p.axis], p.position) for p in spec.symmetry_planes]
     domain = None

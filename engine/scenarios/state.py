@@ -31,6 +31,7 @@ class ParticleBlock:
     wall_condition: int = 0
     mass: np.ndarray | float | None = None  # [kg] (per unit thickness in 2D); None: density x dx^dim
     phase: int = 0  # phase label (fields.PORE_WATER for pore water)
+    held: bool = False  # clamped: the particles never move (BoxBody.held)
 
 
 @dataclass
@@ -114,6 +115,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         set_field(real, ints, "material_id", np.full(count, b.material_id), start)
         set_field(real, ints, "kind", np.full(count, b.kind), start)
         set_field(real, ints, "wall_condition", np.full(count, b.wall_condition), start)
+        set_field(real, ints, "held", np.full(count, int(b.held)), start)
         set_field(real, ints, "temperature", np.full(count, 293.15), start)
         start += count
     grid = make_grid(lo, hi, prm.support, spec.dimension)

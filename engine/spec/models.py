@@ -103,6 +103,8 @@ class BoxBody(Frozen):
     lower: Vector = Field(description="Lower corner [m] (2 components in 2D: x, z; 3 in 3D).")
     upper: Vector = Field(description="Upper corner [m].")
     velocity: Vector | None = Field(None, description="Initial velocity [m/s]; None is at rest.")
+    held: bool = Field(False, description="True: a clamp. Its particles keep their position and initial "
+                       "velocity but take part in every sum (a solid clamp carries stress and bending moment).")
 
 
 class CylinderBody(Frozen):
@@ -114,6 +116,7 @@ class CylinderBody(Frozen):
     radius: float = Field(gt=0, description="Radius [m].")
     length: float = Field(0.0, ge=0, description="Length along +z [m] (3D only; ignored in 2D).")
     velocity: Vector | None = Field(None, description="Initial velocity [m/s]; None is at rest.")
+    held: bool = Field(False, description="True: a clamp (see BoxBody.held).")
 
 
 Body = _tagged("box", "shape", BoxBody, CylinderBody)
@@ -261,7 +264,8 @@ class CustomSpec(ScenarioBase):
                 raise ValueError(f"absorbing_layers.{k}.axis: 'y' needs dimension 3")
             unknown = sorted(set(layer.materials) - set(self.materials))
             if unknown:
-                raise ValueError(f"absorbing_layers.{k}.materials: unknown {unknown}; defined: {sorted(self.materials)}")
+                raise ValueError(f"absorbing_layers.{k}.materials: unknown {unknown}; "
+                                 f"defined: {sorted(self.materials)}")
         if self.output_interval > self.end_time:
             raise ValueError("output_interval: must not exceed end_time")
         return self
