@@ -18,6 +18,7 @@ import numpy as np
 from engine import errors
 from engine._jit import thread_count
 from engine.analysis.metrics import scenario_metrics
+from engine.analysis.stress import stress_invariants
 from engine.integrate.simulation import Simulation
 from engine.io.files import read_csv_rows, write_csv, write_json
 from engine.io.vtkhdf import VTKHDFWriter
@@ -80,6 +81,7 @@ class _Outputs:
         """Write a result.h5 step, the time series so far and, optionally, a checkpoint."""
         sim = self.sim
         data = {name: sim.field(name) for name in self.fields}
+        data.update(stress_invariants(data["deviatoric_stress"], data["pressure"]))
         self.writer.write_step(sim.time, sim.field("position"), data)
         self.flush_rows()
         if checkpoint:
@@ -161,16 +163,17 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
         "scenario": scenario_metrics(spec, sim, outputs.rows, outputs.columns, out_dir),
     }
     if render:
-        metrics["images"] = _render(out_dir, spec)
+        metrics["images"] = _render(out_dir, spec, state.materials.names)
     write_json(out_dir / "metrics.json", metrics)
     return RunResult(status=status, reason=reason, metrics=metrics, out_dir=out_dir)
 
 
-def _render(out_dir: Path, spec: ScenarioBase) -> dict:
+def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...]) -> dict:
     from engine.io.render import RenderError, render_images
 
     try:
-        paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.dimension)
+        paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.dimension,
+                              material_names=material_names)
         return {"files": [p.name for p in paths]}
     except RenderError as exc:
         return {"error": str(exc)}

@@ -23,6 +23,7 @@ import re
 import signal
 import subprocess
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 from engine.particles.fields import WALL
@@ -53,7 +54,7 @@ class RenderError(RuntimeError):
 
 # == parent side (no pyvista, no VTK) ===========================================================
 def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: int = -1,
-                  color_by: str = "material_id") -> list[Path]:
+                  color_by: str = "material_id", material_names: Sequence[str] = ()) -> list[Path]:
     """Render PNG images of one step of a result file.
 
     Parameters
@@ -68,6 +69,8 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
         Step index; negative counts from the last step.
     color_by
         Point array colouring ``view_3d.png`` (vectors are shown by magnitude).
+    material_names
+        Names by material id for the legends (ids are shown where missing).
 
     Returns
     -------
@@ -88,7 +91,8 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
     images_dir = Path(images_dir).resolve()
     images_dir.mkdir(parents=True, exist_ok=True)
     request = {"result": str(result_h5), "images_dir": str(images_dir), "dimension": int(dimension),
-               "step": int(step), "color_by": str(color_by), "window_size": list(WINDOW_SIZE)}
+               "step": int(step), "color_by": str(color_by), "window_size": list(WINDOW_SIZE),
+               "material_names": [str(name) for name in material_names]}
     reply = _run_child(["render", json.dumps(request)], timeout=RENDER_TIMEOUT_S)
     return [Path(p) for p in reply["images"]]
 
@@ -226,7 +230,7 @@ def _render(req: dict) -> list[Path]:
         raise ValueError(f"no point array {color_by!r} in {path} (has: {', '.join(sorted(data))})")
     scene = _Scene(points=points, data=data, time=time, step=req["step"] % n_steps,
                    dimension=req["dimension"], window_size=tuple(req["window_size"]),
-                   spacing=_typical_spacing(points))
+                   spacing=_typical_spacing(points), material_names=tuple(req.get("material_names", ())))
     images = [scene.cross_section(out / "cross_section.png"),
               scene.view_3d(out / "view_3d.png", color_by)]
     if "velocity" in data:
@@ -271,12 +275,13 @@ class _Scene:
 
     LEGEND_WIDTH = 0.2  # fraction of the window kept free for the legend / scalar bar
 
-    def __init__(self, *, points, data, time, step, dimension, window_size, spacing):
+    def __init__(self, *, points, data, time, step, dimension, window_size, spacing, material_names=()):
         import numpy as np
 
         self.pv = _pyvista()
         self.points, self.data, self.time, self.step = points, data, time, step
         self.dimension, self.window_size, self.spacing = dimension, window_size, spacing
+        self.material_names = material_names
         if dimension == 2:
             self.section = np.ones(len(points), dtype=bool)
         else:  # a slab 1.5 spacings thick around the y = 0 plane
@@ -356,12 +361,18 @@ class _Scene:
             for i, v in enumerate(np.unique(values[mask & ~wall])):
                 sel = mask & (values == v) & ~failed & ~wall
                 if sel.any():
-                    out.append((f"{key} {v:g}", MATERIAL_COLORS[i % len(MATERIAL_COLORS)], sel, 0.0))
+                    out.append((self._label(key, v), MATERIAL_COLORS[i % len(MATERIAL_COLORS)], sel, 0.0))
         else:
             out.append(("particles", MATERIAL_COLORS[0], mask & ~failed, 0.0))
         if (mask & failed).any():
             out.append(("failed", FAILED_COLOR, mask & failed, 0.5))
         return out
+
+    def _label(self, key: str, value) -> str:
+        """Legend text of one category: the material's name where known."""
+        if key == "material_id" and 0 <= int(value) < len(self.material_names):
+            return self.material_names[int(value)]
+        return f"{key} {value:g}"
 
     def _is_categorical(self, name: str) -> bool:
         import numpy as np
