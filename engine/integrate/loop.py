@@ -6,7 +6,8 @@ rates (one force evaluation per step):
              half-step v and rho beside x(n+1) lags pressure behind compression by dt/2 and feeds
              energy into acoustic modes, so every variable is brought to the same time level.
   2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled
-  3. neighbours: counting sort by cell (ghosts dropped), symmetry ghosts appended, sorted again
+  3. neighbours: periodic wrap, counting sort by cell (ghosts dropped), symmetry ghosts and periodic
+     images appended, sorted again
   4. pressure from density (EOS), artificial stress; wall pressure and velocity extrapolated
   5. rates(n+1): continuity, momentum, energy, stress rate
   6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); absorbing layers damp
@@ -24,6 +25,7 @@ from engine._jit import parallel_kernel, prange, serial
 from engine.analysis.diagnostics import interpolate_probes, reduce_totals
 from engine.boundaries.absorbing import damp_absorbing_layers
 from engine.boundaries.inflow import advance_inflow
+from engine.boundaries.periodic import add_periodic_images, wrap_periodic
 from engine.boundaries.symmetry import add_symmetry_ghosts
 from engine.boundaries.walls import extrapolate_walls_pairwise
 from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
@@ -68,6 +70,9 @@ class Geometry(NamedTuple):
     absorb_thickness: np.ndarray  # (n_layers,) [m]
     absorb_strength: np.ndarray  # (n_layers,) k of engine.boundaries.absorbing [-]
     absorb_mask: np.ndarray  # (n_layers, n_materials) int64: 1 where the layer damps that material
+    period_axis: np.ndarray  # (n_periodic,) int64 axis index of each periodic axis
+    period_lower: np.ndarray  # (n_periodic,) lower face [m]
+    period_upper: np.ndarray  # (n_periodic,) upper face [m]; the period is upper - lower
 
 
 def no_inflow() -> dict:
@@ -86,11 +91,15 @@ def _copy(src, dst, n):
 @serial
 def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, prm, geo):
     """Steps 3–5: neighbours, pressure, walls, rates. Returns (particles, pairs, data_in_alt)."""
+    if geo.period_axis.size > 0:
+        wrap_periodic(real, ints, n, geo.period_axis, geo.period_lower, geo.period_upper)
     n = sort_by_cell(real, ints, alt_r, alt_i, n, grid, True, prm.outflow, bufs.cells, bufs.order, bufs.counts,
                      bufs.flags)
     in_alt = True
-    if geo.plane_axis.size > 0:
+    if geo.plane_axis.size > 0 or geo.period_axis.size > 0:
         n = add_symmetry_ghosts(alt_r, alt_i, n, geo.plane_axis, geo.plane_position, prm.support, bufs.flags)
+        n = add_periodic_images(alt_r, alt_i, n, geo.period_axis, geo.period_lower, geo.period_upper, prm.support,
+                                geo.plane_axis.size, bufs.flags)
         n = sort_by_cell(alt_r, alt_i, real, ints, n, grid, False, prm.outflow, bufs.cells, bufs.order, bufs.counts,
                          bufs.flags)
         in_alt = False

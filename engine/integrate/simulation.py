@@ -98,7 +98,7 @@ class Simulation:
 
     # ------------------------------------------------------------ read-outs
     def owned_mask(self) -> np.ndarray:
-        """Mask of the particles that are not symmetry ghosts."""
+        """Mask of the particles that are not symmetry ghosts or periodic images."""
         return self.state.buffers.ints[GPLANE, : self.count] < 0
 
     def field(self, name: str) -> np.ndarray:

@@ -45,6 +45,7 @@ def build_custom(spec: CustomSpec) -> InitialState:
     dx, dim = spec.particle_spacing, spec.dimension
     blocks: list[ParticleBlock] = []
     placed = np.empty((0, 3))
+    periodic_along_gravity = any(p.axis == "z" for p in spec.periodic)  # no free surface: no hydrostatic start
     for wall in spec.walls:
         pts = geo.drop_overlaps(placed, _wall_points(spec, wall), dx)
         cond = FREE_SLIP if wall.condition == "free_slip" else NO_SLIP
@@ -60,7 +61,8 @@ def build_custom(spec: CustomSpec) -> InitialState:
         row = materials.table[mid]
         velocity = spec.vector(body.velocity, "velocity")
         density = None
-        if row[M.IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts):
+        if row[M.IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts) \
+                and not periodic_along_gravity:
             density = hydrostatic_density(pts, pts[:, 2].max() + 0.5 * dx, row, spec.gravity)
         blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density,
                                     held=body.held))
@@ -72,4 +74,5 @@ def build_custom(spec: CustomSpec) -> InitialState:
         if dim == 2:
             domain[0][1], domain[1][1] = -1.0, 1.0
     return assemble(spec, blocks, materials, planes=planes, domain=domain,
-                    resolved={"reference_velocity_m_s": v_ref}, absorbing=spec.absorbing_layers)
+                    resolved={"reference_velocity_m_s": v_ref}, absorbing=spec.absorbing_layers,
+                    periodic=[(AXES[p.axis], p.lower, p.upper) for p in spec.periodic])

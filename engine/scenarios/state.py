@@ -86,19 +86,22 @@ def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[
 def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: MaterialTable, *,
              planes: list[tuple[int, float]], domain: tuple[np.ndarray, np.ndarray] | None,
              extra_capacity: int = 0, repulsion=(0.0, 0.0), resolved: dict | None = None,
-             inflow: dict | None = None, absorbing: list | None = None) -> InitialState:
+             inflow: dict | None = None, absorbing: list | None = None,
+             periodic: list[tuple[int, float, float]] | None = None) -> InitialState:
     """Pack particle blocks into buffers sized for ghosts and `extra_capacity` more particles.
 
     `inflow` gives the Geometry inflow fields (see engine.integrate.loop.no_inflow) of a nozzle whose
     buffer particles are blocks of kind INFLOW moving at the jet velocity; `absorbing` lists the spec's
-    AbsorbingLayer models (engine.boundaries.absorbing)."""
+    AbsorbingLayer models (engine.boundaries.absorbing); `periodic` the (axis, lower, upper) of periodic axes."""
     points = np.concatenate([b.points for b in blocks])
     n = len(points)
     support = SUPPORT * spec.numerics.smoothing_ratio * spec.particle_spacing
     lo, hi = domain if domain is not None else default_domain(points, support, spec.dimension)
     prm = solver_params(spec, lo, hi, repulsion)
-    near = sum(int(np.sum(np.abs(points[:, axis] - pos) < 2.0 * prm.support)) for axis, pos in planes)
-    capacity = n + extra_capacity + (3 * near + 1024 if planes else 0)
+    periodic = periodic or []
+    faces = planes + [(axis, lo_) for axis, lo_, _ in periodic] + [(axis, hi_) for axis, _, hi_ in periodic]
+    near = sum(int(np.sum(np.abs(points[:, axis] - pos) < 2.0 * prm.support)) for axis, pos in faces)
+    capacity = n + extra_capacity + (3 * near + 1024 if faces else 0)
     real, ints = allocate(capacity)
     start = 0
     for b in blocks:
@@ -126,7 +129,10 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
     probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
     geometry = Geometry(plane_axis=np.array([a for a, _ in planes], dtype=np.int64),
                         plane_position=np.array([p for _, p in planes], dtype=np.float64), probes=probes,
-                        **(inflow or no_inflow()), **layer_arrays(absorbing or [], materials.names))
+                        **(inflow or no_inflow()), **layer_arrays(absorbing or [], materials.names),
+                        period_axis=np.array([a for a, _, _ in periodic], dtype=np.int64),
+                        period_lower=np.array([lo_ for _, lo_, _ in periodic], dtype=np.float64),
+                        period_upper=np.array([hi_ for _, _, hi_ in periodic], dtype=np.float64))
     info = {"smoothing_length_m": prm.h, "particles": n, "dynamic_particles": int(sum(
         len(b.points) for b in blocks if b.kind == DYNAMIC)), "wall_particles": int(sum(
             len(b.points) for b in blocks if b.kind == WALL)), "capacity": capacity,

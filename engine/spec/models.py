@@ -174,6 +174,14 @@ class AbsorbingLayer(Frozen):
     materials: list[str] = Field(default_factory=list, description="Names of the damped materials; empty: all.")
 
 
+class PeriodicAxis(Frozen):
+    """A periodic axis: what leaves through one face re-enters through the other (engine.boundaries.periodic)."""
+
+    axis: Literal["x", "y", "z"] = Field(description="The periodic axis (y only in 3D).")
+    lower: float = Field(description="Lower face [m].")
+    upper: float = Field(description="Upper face [m]; the period is upper - lower, at least two kernel supports.")
+
+
 class Domain(Frozen):
     """Box outside which a particle counts as escaped (a stability stop)."""
 
@@ -234,6 +242,8 @@ class CustomSpec(ScenarioBase):
     domain: Domain | None = Field(None, description="Escape box; None: geometry bounds plus 50 % margin.")
     absorbing_layers: list[AbsorbingLayer] = Field(default_factory=list,
                                                    description="Non-reflecting (sponge) layers at faces.")
+    periodic: list[PeriodicAxis] = Field(default_factory=list, description="Periodic axes; bodies and walls "
+                                         "must lie between their faces on those axes.")
 
     @model_validator(mode="after")
     def _check(self) -> "CustomSpec":
@@ -266,9 +276,32 @@ class CustomSpec(ScenarioBase):
             if unknown:
                 raise ValueError(f"absorbing_layers.{k}.materials: unknown {unknown}; "
                                  f"defined: {sorted(self.materials)}")
+        self._check_periodic()
         if self.output_interval > self.end_time:
             raise ValueError("output_interval: must not exceed end_time")
         return self
+
+    def _check_periodic(self) -> None:
+        support = 4.0 * self.numerics.smoothing_ratio * self.particle_spacing  # 2h kernels, both sides
+        index = {"x": 0, "y": 1, "z": 2 if self.dimension == 3 else 1}
+        regions = [(f"bodies.{k}", b.lower, b.upper) for k, b in enumerate(self.bodies) if isinstance(b, BoxBody)]
+        regions += [(f"walls.{k}", getattr(w, "lower", getattr(w, "inner_lower", None)),
+                     getattr(w, "upper", getattr(w, "inner_upper", None))) for k, w in enumerate(self.walls)]
+        for k, p in enumerate(self.periodic):
+            name = f"periodic.{k}"
+            if self.dimension == 2 and p.axis == "y":
+                raise ValueError(f"{name}.axis: 'y' needs dimension 3")
+            if any(s.axis == p.axis for s in self.symmetry_planes) or [q.axis for q in self.periodic].count(p.axis) > 1:
+                raise ValueError(f"{name}.axis: {p.axis!r} already has a symmetry plane or periodic axis")
+            if p.upper - p.lower < support:
+                raise ValueError(f"{name}.upper: the period must be at least {support:g} m (two kernel supports)")
+            if p.axis == "z" and self.gravity > 0.0 and self.numerics.density_diffusion > 0.0:
+                raise ValueError(f"{name}.axis: periodic along gravity needs numerics.density_diffusion = 0 (its "
+                                 "hydrostatic correction assumes a free surface above)")
+            for region, lo, hi in regions:
+                a = index[p.axis]
+                if lo[a] < p.lower - 1e-12 or hi[a] > p.upper + 1e-12:
+                    raise ValueError(f"{region}: lies outside periodic.{k} [{p.lower:g}, {p.upper:g}] m on {p.axis}")
 
 
 SCENARIO_MODELS: dict[str, type[ScenarioBase]] = {"custom": CustomSpec}

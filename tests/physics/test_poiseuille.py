@@ -6,13 +6,15 @@ t = 0.0225, 0.045, 0.1125, 0.225 s.
 
 Set-up, rotated because the spec's only body force is gravity along -z: the plates are no-slip walls
 normal to x (x < 0 and x > L, 4 layers), gravity = 1e-4 m/s^2 is the driving force, and the flow runs
-along -z. There is no periodicity: the water is a column 4 mm tall with free ends, falling freely
+along -z. First without periodicity: the water is a column 4 mm tall with free ends, falling freely
 between the plates. It starts at uniform density rho0 (a body velocity of 1e-12 m/s, 1e-7 of the
 flow speed, switches off the hydrostatic start, which would hold the column up against gravity), so
 the pressure stays ~0 and the middle of the column sees exactly the start-up Poiseuille problem. The
 disturbance of the free ends spreads along z by viscous diffusion, sqrt(nu t) = 0.47 mm at t = 0.225 s;
 u is sampled only within 0.5 mm of the middle, >= 1.5 mm (3.2 diffusion lengths) from either end.
-Displacements are ~3 um, far below dx, so the lattice stays regular.
+Displacements are ~3 um, far below dx, so the lattice stays regular. Then the same channel periodic
+along z (1 mm period, engine.boundaries.periodic), which can run on to t = 1 s (96 % of the steady
+profile; measured max error 0.69 %, same tolerances).
 
 Numerics: 24 particles across (Morris: 0.5 % error at 40); artificial viscosity and delta-SPH off
 (they are not part of the problem); sound speed c0 = 1e-3 m/s, 80 x u_max (Mach 0.0125; chosen, not
@@ -44,18 +46,19 @@ WIDTH, NU, F = 1.0e-3, 1.0e-6, 1.0e-4  # plate gap [m], kinematic viscosity [m^2
 RHO = 1000.0
 ACROSS = 24  # particles across the channel
 LENGTH = 4.0e-3  # column length along z [m]
+PERIOD = 1.0e-3  # period along z of the periodic channel [m]
 TIMES = (0.0225, 0.045, 0.1125, 0.225)
 REL_TOL = 0.04
 CENTRE_TOL = 0.015
 
 
-def analytic() -> tuple[np.ndarray, dict[float, np.ndarray]]:
+def analytic(times=TIMES) -> tuple[np.ndarray, dict[float, np.ndarray]]:
     if not DATA.exists():
         pytest.fail(f"reference data not found: {DATA} (shared/ must sit beside the checkout)")
     lines = [line for line in DATA.read_text().splitlines() if not line.startswith("#")]
     rows = list(csv.reader(lines))
     head, body = rows[0], np.array(rows[1:], dtype=float)
-    return body[:, 0], {t: body[:, head.index(f"pois_t{t}")] for t in TIMES}
+    return body[:, 0], {t: body[:, head.index(f"pois_t{t}")] for t in times}
 
 
 def spec_dict() -> dict:
@@ -75,17 +78,33 @@ def spec_dict() -> dict:
     }
 
 
-def test_startup_poiseuille_profile():
-    y_ref, u_ref = analytic()
-    spec = parse_spec(spec_dict())
+def periodic_spec_dict() -> dict:
+    """The same channel, periodic along the flow: a 1 mm long period, walls as long as the period."""
+    data = spec_dict()
+    dx = WIDTH / ACROSS
+    wall = 4 * dx
+    data["title"] = "start-up Poiseuille flow (Morris et al. 1997), periodic along the flow"
+    data["bodies"] = [{"lower": [0.0, 0.0], "upper": [WIDTH, PERIOD]}]
+    data["walls"] = [{"lower": [-wall, 0.0], "upper": [0.0, PERIOD], "condition": "no_slip"},
+                     {"lower": [WIDTH, 0.0], "upper": [WIDTH + wall, PERIOD], "condition": "no_slip"}]
+    data["periodic"] = [{"axis": "z", "lower": 0.0, "upper": PERIOD}]
+    return data
+
+
+@pytest.mark.parametrize("periodic", [False, True], ids=["free_column", "periodic"])
+def test_startup_poiseuille_profile(periodic):
+    """Free column: the four start-up times. Periodic: the same plus t = 1 s (96 % of the steady profile),
+    which the free column cannot reach (its ends' disturbance would reach the middle)."""
+    y_ref, u_ref = analytic(TIMES + ((1.0,) if periodic else ()))
+    spec = parse_spec(periodic_spec_dict() if periodic else spec_dict())
     sim = Simulation(build(spec))
     sim.initialise()
     dx = spec.particle_spacing
-    for t in TIMES:
+    for t in u_ref:
         sim.advance_to(t)
         water = sim.field("kind") == DYNAMIC
         pos, vel = sim.field("position")[water], sim.field("velocity")[water]
-        middle = np.abs(pos[:, 2] - 0.5 * LENGTH) < 0.5e-3
+        middle = np.ones(len(pos), bool) if periodic else np.abs(pos[:, 2] - 0.5 * LENGTH) < 0.5e-3
         x, u = pos[middle, 0], -vel[middle, 2]  # flow speed along -z
         columns = np.round(x / dx - 0.5).astype(int)
         xs = (np.arange(ACROSS) + 0.5) * dx

@@ -1,0 +1,60 @@
+"""Periodic boundaries: a particle leaving through one face of a periodic axis re-enters through the other,
+and every particle within the kernel support of a face gets an image shifted by the period beyond the
+opposite face (same velocity and stress), so sums across the faces see the continued flow.
+
+Images are rebuilt every step after the sort, like the symmetry ghosts (engine.boundaries.symmetry), and
+carry ghost_plane = first_index + k for periodic axis k. Axes are applied in order over particles and
+earlier images, so two periodic axes also produce the corner images.
+"""
+from __future__ import annotations
+
+from engine import errors
+from engine._jit import parallel_kernel, prange, serial
+from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0
+
+
+@parallel_kernel
+def wrap_periodic(real, ints, n, axis, lower, upper):
+    """Move particles that left [lower, upper) on a periodic axis back by one period (initial position too,
+    so travel distances stay continuous)."""
+    for i in prange(n):
+        if ints[GPLANE, i] >= 0 or ints[KIND, i] == OUTFLOW:
+            continue
+        for k in range(axis.size):
+            a = axis[k]
+            period = upper[k] - lower[k]
+            shift = period if real[POS + a, i] < lower[k] else (-period if real[POS + a, i] >= upper[k] else 0.0)
+            real[POS + a, i] += shift
+            real[POS0 + a, i] += shift
+
+
+@serial
+def add_periodic_images(real, ints, n, axis, lower, upper, support, first_index, flags):
+    """Append the images of particles within `support` of a periodic face; returns the new count."""
+    capacity = real.shape[1]
+    total = n
+    for k in range(axis.size):
+        a = axis[k]
+        period = upper[k] - lower[k]
+        upto = total
+        for i in range(upto):
+            if ints[KIND, i] == OUTFLOW:
+                continue
+            x = real[POS + a, i]
+            if x - lower[k] < support:
+                shift = period
+            elif upper[k] - x <= support:
+                shift = -period
+            else:
+                continue
+            if total >= capacity:
+                flags[errors.CAPACITY] = 1
+                return total
+            g = total
+            real[:, g] = real[:, i]
+            ints[:, g] = ints[:, i]
+            real[POS + a, g] += shift
+            real[POS0 + a, g] += shift
+            ints[GPLANE, g] = first_index + k
+            total += 1
+    return total
