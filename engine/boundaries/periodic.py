@@ -8,8 +8,8 @@ earlier images, so two periodic axes also produce the corner images.
 """
 from __future__ import annotations
 
-from engine import errors
 from engine._jit import parallel_kernel, prange, serial
+from engine.boundaries.symmetry import append_copy
 from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0
 
 
@@ -31,7 +31,6 @@ def wrap_periodic(real, ints, n, axis, lower, upper):
 @serial
 def add_periodic_images(real, ints, n, axis, lower, upper, support, first_index, flags):
     """Append the images of particles within `support` of a periodic face; returns the new count."""
-    capacity = real.shape[1]
     total = n
     for k in range(axis.size):
         a = axis[k]
@@ -47,14 +46,9 @@ def add_periodic_images(real, ints, n, axis, lower, upper, support, first_index,
                 shift = -period
             else:
                 continue
-            if total >= capacity:
-                flags[errors.CAPACITY] = 1
+            if not append_copy(real, ints, i, total, first_index + k, flags):
                 return total
-            g = total
-            real[:, g] = real[:, i]
-            ints[:, g] = ints[:, i]
-            real[POS + a, g] += shift
-            real[POS0 + a, g] += shift
-            ints[GPLANE, g] = first_index + k
+            real[POS + a, total] += shift
+            real[POS0 + a, total] += shift
             total += 1
     return total

@@ -8,7 +8,7 @@ index in ghost_plane. Planes are applied in order over particles and earlier gho
 from __future__ import annotations
 
 from engine import errors
-from engine._jit import serial
+from engine._jit import inline, serial
 from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
@@ -16,10 +16,22 @@ _FLIP_A = (3, 3, 4)
 _FLIP_B = (4, 5, 5)
 
 
+@inline
+def append_copy(real, ints, src, dst, ghost_index, flags):
+    """Copy particle src into slot dst as a ghost of index ghost_index; False (and the capacity flag) when
+    the buffers are full."""
+    if dst >= real.shape[1]:
+        flags[errors.CAPACITY] = 1
+        return False
+    real[:, dst] = real[:, src]
+    ints[:, dst] = ints[:, src]
+    ints[GPLANE, dst] = ghost_index
+    return True
+
+
 @serial
 def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flags):
     """Append ghosts after the n particles; returns the new particle count."""
-    capacity = real.shape[1]
     total = n
     for k in range(plane_axis.size):
         a = plane_axis[k]
@@ -31,18 +43,14 @@ def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flag
                 continue  # §3.2) keeps its image when round-off moves it just below
             if ints[KIND, i] == OUTFLOW:
                 continue
-            if total >= capacity:
-                flags[errors.CAPACITY] = 1
+            if not append_copy(real, ints, i, total, k, flags):
                 return total
             g = total
-            real[:, g] = real[:, i]
-            ints[:, g] = ints[:, i]
             real[POS + a, g] = 2.0 * c - real[POS + a, i]
             real[POS0 + a, g] = 2.0 * c - real[POS0 + a, i]
             for row in (VEL, VBC, XSPH):
                 real[row + a, g] = -real[row + a, i]
             real[SDEV + _FLIP_A[a], g] = -real[SDEV + _FLIP_A[a], i]
             real[SDEV + _FLIP_B[a], g] = -real[SDEV + _FLIP_B[a], i]
-            ints[GPLANE, g] = k
             total += 1
     return total
