@@ -319,7 +319,7 @@ class _Scene:
             plotter.add_mesh(cloud, scalars=title, cmap="viridis", scalar_bar_args=self._bar_args(title),
                              **self._point_style())
         self._iso_view(plotter)
-        self._title(plotter, f"Particles coloured by {color_by}")
+        self._title(plotter, "Particles coloured by " + ("material" if color_by == "material_id" else color_by))
         return self._save(plotter, png)
 
     def velocity(self, png: Path) -> Path:

@@ -17,7 +17,7 @@ from engine.integrate.simulation import Simulation
 from engine.particles.fields import DYNAMIC, PORE_WATER
 from engine.runner import run_scenario
 from engine.scenarios.waterjet import build_waterjet, pore_points
-from engine.spec.models import SaturationSpec, WaterjetSpec
+from engine.spec.models import FailureSpec, SaturationSpec, WaterjetSpec
 from engine.sph.kernels import kernel_dwdr
 
 SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
@@ -149,6 +149,25 @@ def test_bcc_excavates_more_than_checkered(runs):
 def test_saturated_entrance_wider_than_dry(runs):
     """Paper 000 §4.4, Figs. 8-10: the saturated borehole entrance is larger than the dry one."""
     assert runs["bcc"]["entrance_diameter_m"] > runs["dry"]["entrance_diameter_m"], runs
+
+
+TENSILE_3D = dict(dimension=3, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=6.0e-3,
+                  rock_depth=2.5e-3, end_time=1.5e-5, output_interval=1.5e-5, absorbing_thickness=5.0e-4,
+                  failure=FailureSpec(criterion="max_principal_stress", threshold=3.5e6))
+
+
+@pytest.mark.slow
+def test_saturated_excavates_wider_under_the_effective_stress_criterion(tmp_path_factory):
+    """Paper 000 §4.2/§4.4's explanation (pore pressure lowers the effective stress that holds the rock), under
+    the first-strength-theory criterion on EFFECTIVE stress (paper 003 §3.1; Kimachi tensile strength 3.5 MPa,
+    a literature value): 3D quarter model, 6 x 6 x 2.5 mm, 15 us, absorbing sides. Measured: entrance dry
+    4.62 mm vs bcc 4.93 mm, excavated 12.3 % vs 19.0 %. Not the paper's criterion: it used the critical
+    strain, under which the trend is not reproduced (the xfails above)."""
+    dry = _run(tmp_path_factory, "t3d_dry", **{**SMALL, **TENSILE_3D})
+    bcc = _run(tmp_path_factory, "t3d_bcc", **{**SMALL, **TENSILE_3D},
+               saturation=SaturationSpec(state="saturated", pattern="bcc"))
+    assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
+    assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
 
 
 def test_failure_sees_effective_stress():
