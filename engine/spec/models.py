@@ -298,8 +298,12 @@ class CustomSpec(ScenarioBase):
             if p.axis == "z" and self.gravity > 0.0 and self.numerics.density_diffusion > 0.0:
                 raise ValueError(f"{name}.axis: periodic along gravity needs numerics.density_diffusion = 0 (its "
                                  "hydrostatic correction assumes a free surface above)")
+            a = index[p.axis]
+            if self.domain is not None and (self.domain.lower[a] > p.lower - 0.5 * support
+                                            or self.domain.upper[a] < p.upper + 0.5 * support):
+                raise ValueError(f"domain: must reach one kernel support ({0.5 * support:g} m) beyond the faces "
+                                 f"of periodic.{k}, where the images lie")
             for region, lo, hi in regions:
-                a = index[p.axis]
                 if lo[a] < p.lower - 1e-12 or hi[a] > p.upper + 1e-12:
                     raise ValueError(f"{region}: lies outside periodic.{k} [{p.lower:g}, {p.upper:g}] m on {p.axis}")
 

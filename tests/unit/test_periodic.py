@@ -41,5 +41,8 @@ def test_periodic_errors_name_the_field():
         parse_spec({**base, "periodic": [{"axis": "x", "lower": 0.0, "upper": 0.6 * PERIOD}]})
     with pytest.raises(ValidationError, match="periodic.0.upper"):
         parse_spec({**base, "periodic": [{"axis": "x", "lower": 0.0, "upper": 0.03}]})
+    with pytest.raises(ValidationError, match="domain"):
+        parse_spec({**base, "domain": {"lower": [0.0, -1.0], "upper": [PERIOD, 1.0]},
+                    "periodic": [{"axis": "x", "lower": 0.0, "upper": PERIOD}]})
     with pytest.raises(ValidationError, match="density_diffusion"):
         parse_spec({**base, "periodic": [{"axis": "z", "lower": 0.0, "upper": PERIOD}]})
