@@ -12,7 +12,11 @@ Images (window 1200 x 900, white background, lengths in metres):
   along +y, coloured by ``material_id``, failed particles (``failed == 1``) in red;
 * ``view_3d.png`` - isometric view of all particles coloured by ``color_by``;
 * ``velocity.png`` - the cross-section coloured by the velocity magnitude
-  (only when the result has a ``velocity`` array).
+  (only when the result has a ``velocity`` array);
+* ``failure_map.png`` - how the crater grew: the particles of every material that
+  has a failed particle, drawn at their INITIAL positions (section y0 = 0), failed
+  ones coloured by failure time [us], intact ones in grey (only when the result has
+  ``failed``, ``failure_time`` and ``initial_position`` and something failed).
 """
 from __future__ import annotations
 
@@ -75,8 +79,9 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
     Returns
     -------
     list of Path
-        The images written: ``cross_section.png``, ``view_3d.png`` and, when the
-        result has a ``velocity`` array, ``velocity.png``.
+        The images written: ``cross_section.png``, ``view_3d.png``, ``velocity.png``
+        when the result has a ``velocity`` array, ``failure_map.png`` when it records
+        failures (see the module docstring).
 
     Raises
     ------
@@ -235,6 +240,8 @@ def _render(req: dict) -> list[Path]:
               scene.view_3d(out / "view_3d.png", color_by)]
     if "velocity" in data:
         images.append(scene.velocity(out / "velocity.png"))
+    if scene.has_failure_history():
+        images.append(scene.failure_map(out / "failure_map.png"))
     return images
 
 
@@ -334,7 +341,42 @@ class _Scene:
         self._title(plotter, "Cross-section y = 0: velocity magnitude")
         return self._save(plotter, png)
 
+    def has_failure_history(self) -> bool:
+        keys = ("failed", "failure_time", "initial_position")
+        return all(k in self.data for k in keys) and bool((self._column("failed") == 1).any())
+
+    def failure_map(self, png: Path) -> Path:
+        """Particles of failing materials at their initial positions, failed ones by failure time."""
+        import numpy as np
+
+        failed = self._column("failed") == 1
+        material = self._column("material_id") if "material_id" in self.data else np.zeros(len(failed))
+        start = np.asarray(self.data["initial_position"], dtype=np.float64)
+        near_plane = np.ones(len(start), bool) if self.dimension == 2 else np.abs(start[:, 1]) < 0.75 * self.spacing
+        shown = np.isin(material, np.unique(material[failed])) & near_plane
+        if "kind" in self.data:
+            shown &= self._column("kind") != WALL
+        plotter = self._plotter()
+        section = np.column_stack([start[:, 0], start[:, 2], -start[:, 1]])
+        intact = shown & ~failed
+        if intact.any():
+            plotter.add_mesh(self.pv.PolyData(section[intact]), color=WALL_COLOR, **self._point_style())
+        title = "failure time [us]"
+        cloud = self.pv.PolyData(section[shown & failed] + [0.0, 0.0, 0.5 * self.spacing])
+        cloud[title] = 1.0e6 * np.asarray(self.data["failure_time"], dtype=np.float64)[shown & failed]
+        plotter.add_mesh(cloud, scalars=title, cmap="viridis", scalar_bar_args=self._bar_args(title),
+                         **self._point_style())
+        self._section_view(plotter, np.column_stack([start[shown, 0], 0.0 * start[shown, 0], start[shown, 2]]))
+        self._title(plotter, "Failure time at initial positions (grey: intact)")
+        return self._save(plotter, png)
+
     # -- data -----------------------------------------------------------------------------------
+    def _column(self, name: str):
+        """First component of a point array."""
+        import numpy as np
+
+        return np.asarray(self.data[name]).reshape(len(self.points), -1)[:, 0]
+
     def _section_cloud(self, mask, *, lift: float = 0.0):
         """The masked particles in section coordinates, ``lift`` spacings towards the viewer."""
         import numpy as np
@@ -349,15 +391,15 @@ class _Scene:
         n = len(self.points)
         failed = np.zeros(n, dtype=bool)
         if with_failed and "failed" in self.data:
-            failed = np.asarray(self.data["failed"]).reshape(n, -1)[:, 0] == 1
+            failed = self._column("failed") == 1
         out = []
         wall = np.zeros(n, dtype=bool)
         if key == "material_id" and "kind" in self.data:  # fixed wall particles apart, whatever material
-            wall = np.asarray(self.data["kind"]).reshape(n, -1)[:, 0] == WALL
+            wall = self._column("kind") == WALL
             if (mask & wall).any():
                 out.append(("wall", WALL_COLOR, mask & wall, 0.0))
         if key in self.data:
-            values = np.asarray(self.data[key]).reshape(n, -1)[:, 0]
+            values = self._column(key)
             for i, v in enumerate(np.unique(values[mask & ~wall])):
                 sel = mask & (values == v) & ~failed & ~wall
                 if sel.any():
@@ -412,11 +454,12 @@ class _Scene:
         return {"title": title, "vertical": True, "position_x": 0.86, "position_y": 0.2, "width": 0.05,
                 "height": 0.6, "fmt": "%.3g", "title_font_size": 18, "label_font_size": 16, "color": "black"}
 
-    def _section_view(self, plotter) -> None:
-        """Orthographic camera on the section plane, fitted to nice axis bounds, with x/z axes."""
+    def _section_view(self, plotter, p=None) -> None:
+        """Orthographic camera on the section plane fitted to points ``p`` (default: the section's
+        particles) with nice axis bounds and x/z axes."""
         import numpy as np
 
-        p = self.points[self.section]
+        p = self.points[self.section] if p is None else p
         (x0, x1, nx, fx), (z0, z1, nz, fz) = _nice_ticks(p[:, 0].min(), p[:, 0].max()), _nice_ticks(
             p[:, 2].min(), p[:, 2].max())
         pad = 0.5 * self.spacing
@@ -516,7 +559,7 @@ def _nice_ticks(lo: float, hi: float, target: int = 6) -> tuple[float, float, in
 
 
 _UNITS = {"velocity": "m/s", "pressure": "Pa", "density": "kg/m^3", "material_id": "-", "kind": "-",
-          "damage": "-", "failed": "-", "mass": "kg", "smoothing_length": "m", "temperature": "K"}
+          "damage": "-", "failed": "-", "failure_time": "s", "mass": "kg", "smoothing_length": "m", "temperature": "K"}
 
 
 if __name__ == "__main__":

@@ -40,7 +40,7 @@ def test_outputs_are_complete(base, tmp_path_factory):
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
 
 
-@pytest.mark.xfail(strict=False, reason="not reproduced on this small, short run: measured depth/diameter "
+@pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
                    "0.18 (critical strain 0.06) vs 0.35 (travel distance 6 um) at 15 us; the early crater "
                    "is made by the impact's reverberating waves in a 4 x 3 mm block, not by the sustained "
                    "jet the paper's figures show")

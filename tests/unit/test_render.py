@@ -112,3 +112,28 @@ def test_a_missing_gl_stack_is_reported_not_crashed():
         assert "off-screen rendering unavailable: install libegl1 libegl-mesa0 libgl1-mesa-dri" in str(exc)
     else:
         pytest.skip("this machine renders even without an EGL vendor (e.g. OSMesa): cannot simulate")
+
+
+def test_failure_map_draws_failed_particles_where_they_started(tmp_path: Path):
+    """Failed rock is drawn at its initial position (the crater it left), coloured by failure time; the rest
+    of the failing material in grey; no image without failures."""
+    points, data = synthetic_particles(2)
+    start = points.copy()
+    moved = data["failed"] == 1
+    points = points.copy()
+    points[moved, 2] += 0.05  # failed rock blown 50 mm up: the map still shows the crater at z < 0
+    data = {**data, "initial_position": start, "failure_time": np.where(moved, 1.0e-5 * -start[:, 2] / 0.014, 0.0)}
+    path = tmp_path / "fm.vtkhdf"
+    with VTKHDFWriter(path) as w:
+        w.write_step(0.0, points, data)
+    images = render_images(path, tmp_path / "images", dimension=2)
+    assert [p.name for p in images][-1] == "failure_map.png"
+    pixels = check_png(images[-1])
+    assert colour_fraction(pixels, render.WALL_COLOR) > 0.01  # intact rock
+    assert colour_fraction(pixels, render.MATERIAL_COLORS[0]) == 0.0  # the jet (never fails) is not drawn
+    (tmp_path / "none").mkdir()
+    data["failed"] = np.zeros_like(data["failed"])
+    with VTKHDFWriter(tmp_path / "none" / "r.vtkhdf") as w:
+        w.write_step(0.0, points, data)
+    assert "failure_map.png" not in [p.name for p in render_images(tmp_path / "none" / "r.vtkhdf",
+                                                                   tmp_path / "none", dimension=2)]
