@@ -20,7 +20,6 @@ import os
 import socket
 import time
 from concurrent.futures import CancelledError
-from concurrent.futures import TimeoutError as FutureTimeout
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -32,6 +31,7 @@ log = logging.getLogger("jetsph.dask")
 PROGRESS_FILE = "progress.json"
 _POLL_S = 0.2
 CONNECT_TIMEOUT_S = 20.0
+RESULT_FETCH_TIMEOUT_S = 120.0  # fetching a finished task's small result dict; beyond this the attempt died
 
 
 def _event_names(job_id: str, attempt: int) -> tuple[str, str]:
@@ -142,12 +142,20 @@ class DaskExecution(Execution):
         self._outcome: Outcome | None = None
 
     def wait(self, timeout: float) -> Outcome | None:
+        """The outcome once the task has ended, else None after `timeout` seconds.
+
+        Polls the future's local state and fetches the result only once it is done: a short timeout on
+        `future.result` races with the fetch of a finished task's result under load (distributed cancels
+        the fetch, and its sync() then raises UnboundLocalError for a task that succeeded)."""
         if self._outcome is not None:
             return self._outcome
+        deadline = time.monotonic() + timeout
+        while not self.future.done():
+            if time.monotonic() >= deadline:
+                return None
+            time.sleep(min(_POLL_S / 4, max(deadline - time.monotonic(), 0.0)))
         try:
-            result = self.future.result(timeout=timeout)
-        except (FutureTimeout, TimeoutError):
-            return None
+            result = self.future.result(timeout=RESULT_FETCH_TIMEOUT_S)
         except (Exception, asyncio.CancelledError, CancelledError) as err:  # noqa: BLE001 - KilledWorker, a lost
             # scheduler, a cancelled future; the events stay set in case the task still runs somewhere
             self._outcome = Outcome("died", f"dask task failed: {type(err).__name__}: {err}")

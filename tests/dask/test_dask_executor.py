@@ -14,7 +14,8 @@ from pathlib import Path
 import psutil
 
 from jobs.config import WorkerSettings
-from jobs.dask_executor import PROGRESS_FILE, DaskExecutor
+from jobs.dask_executor import PROGRESS_FILE, DaskExecution, DaskExecutor
+from jobs.executor import Task
 from jobs.local import LocalExecutor
 from jobs.models import JobState
 from jobs.queue import JobQueue
@@ -63,7 +64,8 @@ def test_same_sweep_same_metrics_on_dask_and_embedded(cluster, tiny_spec, tmp_pa
             ids = [p["job_id"] for p in sweep.points]
             poll(lambda q=q, ids=ids: _finished(q, ids), JOB_TIMEOUT, f"the {name} sweep")
             status = sweep_status(q, sweep, s.folder)
-            assert status["counts"]["succeeded"] == 2, status
+            assert status["counts"]["succeeded"] == 2, [(q.get(i).state, q.get(i).attempts, q.get(i).error,
+                                                         s.folder(i)) for i in ids]
             tables[name] = [json.loads((s.folder(p["job_id"]) / "metrics.json").read_text())
                             for p in sweep.points]
     for emb, dsk in zip(tables["embedded"], tables["dask"]):
@@ -116,3 +118,25 @@ def test_a_killed_dask_worker_loses_no_job(cluster, tiny_spec, tmp_path: Path):
         assert log.count("dask task") == 2 and "resuming from checkpoint" in log
         metrics = json.loads((folder / "metrics.json").read_text())
         assert abs(metrics["run"]["simulated_time_s"] - 0.6) < 1e-9
+
+
+def _finished_task_with_a_large_result(i: int) -> dict:
+    """A task whose result takes longer to fetch than a poll's timeout (10 MB)."""
+    return {"outcome": {"status": "done", "reason": ""}, "padding": "x" * 10_000_000, "i": i}
+
+
+def test_wait_fetches_a_finished_result_whatever_the_poll_timeout(cluster, tmp_path: Path):
+    """A finished task is an outcome, never `died`: a poll timeout shorter than the result's fetch once made
+    distributed's sync() raise UnboundLocalError for a succeeded task (a sweep job failed in CI under load)."""
+    from distributed import Client
+
+    with Client(cluster.scheduler_address, set_as_default=False) as client:
+        for i in range(5):
+            future = client.submit(_finished_task_with_a_large_result, i, pure=False)
+            task = Task(f"job{i}", 1, {}, tmp_path, resume=False, render=False, threads=1)
+            execution = DaskExecution(client, future, task, tmp_path)
+            deadline, outcome = time.monotonic() + 60.0, None
+            while outcome is None and time.monotonic() < deadline:
+                outcome = execution.wait(0.0)
+            assert outcome is not None and outcome.status == "done", outcome
+            assert execution.info["i"] == i
