@@ -111,8 +111,8 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
 
 def _saturation_facts(sim, rock: np.ndarray, intact: np.ndarray) -> dict:
     """Pore-water facts of the final state (paper 000 §2.3, §3.2): the builder's placement facts (pattern,
-    porosity, pore-water particle count and mass) plus the mean pore pressure of intact rock particles that
-    still have pore-water neighbours, the mean pressure of the pore-water particles, how many of them left
+    porosity, pore-water particle count and mass) plus the mean pore pressure and mean degree of saturation
+    S_r of intact rock particles that still have pore-water neighbours, the mean pressure of the pore-water particles, how many of them left
     the block (z > 0) and the largest principal effective stress of intact rock."""
     from engine.particles.fields import PORE_WATER
     facts = dict(sim.state.resolved.get("saturation", {"state": "dry"}))
@@ -121,6 +121,8 @@ def _saturation_facts(sim, rock: np.ndarray, intact: np.ndarray) -> dict:
     p_rock = sim.field("pore_pressure")[rock][intact]
     wet = p_rock != 0.0
     facts["mean_pore_pressure_pa"] = float(p_rock[wet].mean()) if wet.any() else 0.0
+    s_r = sim.field("saturation_degree")[rock][intact]
+    facts["mean_saturation_degree"] = float(s_r[wet].mean()) if wet.any() else 0.0
     facts["mean_pore_water_pressure_pa"] = float(sim.field("pressure")[pore].mean()) if pore.any() else 0.0
     facts["pore_water_released"] = int((sim.field("position")[pore][:, 2] > 0.0).sum()) if pore.any() else 0
     seff = sim.field("effective_principal_stress")[rock][intact]

@@ -47,7 +47,9 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("failure_time", 1, np.float64, "s", True),  # -1 while intact
     # pore pressure of a rock particle: Shepard mean of its pore-water neighbours' pressure (0 without any)
     FieldDef("pore_pressure", 1, np.float64, "Pa", True),
-    # largest principal EFFECTIVE stress sigma' = sigma + p_pore I of a solid (tension positive)
+    # Bishop's degree of saturation S_r of a rock particle: its pore-water volume fraction / porosity (<= 1)
+    FieldDef("saturation_degree", 1, np.float64, "-", True),
+    # largest principal EFFECTIVE stress sigma' = sigma + S_r p_pore I of a solid (tension positive)
     FieldDef("effective_principal_stress", 1, np.float64, "Pa", True),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
@@ -109,6 +111,7 @@ POS0 = ROW["initial_position"]
 TFAIL = ROW["failure_time"]
 PPORE = ROW["pore_pressure"]
 SEFF = ROW["effective_principal_stress"]
+SATDEG = ROW["saturation_degree"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
 MAT = ROW["material_id"]

@@ -25,7 +25,8 @@ ART_STRESS = 9  # Monaghan/Gray artificial stress epsilon [-]
 IS_SOLID = 10  # 1 for solids (deviatoric stress integrated), 0 for fluids
 FAILURE = 11  # engine.physics.failure criterion code (NONE, CRITICAL_STRAIN, TRAVEL_DISTANCE, MAX_PRINCIPAL)
 FAILURE_THRESHOLD = 12  # critical strain [-], travel distance [m] or tensile strength [Pa]
-N_COLUMNS = 13
+POROSITY = 13  # pore volume fraction n of a saturated solid [-] (0: dry), set by the scenario that adds pore water
+N_COLUMNS = 14
 
 
 @dataclass(frozen=True)

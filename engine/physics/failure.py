@@ -3,10 +3,12 @@
 - CRITICAL_STRAIN: the accumulated equivalent strain reaches the critical strain;
 - TRAVEL_DISTANCE: the distance from the initial position reaches the critical travel distance;
 - MAX_PRINCIPAL: the largest principal EFFECTIVE stress (tension positive) reaches the tensile strength
-  (first strength theory). Effective stress (Terzaghi), tension positive: sigma' = sigma + p_pore I with
-  sigma = -P I + s the total stress of the rock particle and p_pore >= 0 its pore pressure (field
-  pore_pressure, Shepard mean of its pore-water neighbours; 0 for dry rock, where sigma' = sigma). Pore
-  pressure lowers the compressive effective stress that holds the rock together (paper 000 §4.2).
+  (first strength theory). Effective stress of Bishop (1959) with chi = S_r, tension positive:
+  sigma' = sigma + S_r p_pore I, with sigma = -P I + s the total stress of the rock particle, p_pore its
+  pore pressure (field pore_pressure, Shepard mean of its pore-water neighbours) and S_r its degree of
+  saturation (field saturation_degree; 1 in full pores, where this is Terzaghi's sigma + p I; 0 for dry
+  rock, where sigma' = sigma). Pore pressure lowers the compressive effective stress that holds the rock
+  together (paper 000 §4.2), in proportion to how much of the pore space holds water.
 The strain and travel criteria are kinematic: the pore pressure reaches them through the eq. 16 force in
 the rock momentum equation (engine.sph.rates). Every intact solid's largest principal effective stress is
 stored in the field effective_principal_stress (written to result.h5).
@@ -21,8 +23,8 @@ import numpy as np
 
 from engine._jit import parallel_kernel, prange
 from engine.particles import materials as M
-from engine.particles.fields import (DYNAMIC, FAILED, GPLANE, KIND, MAT, POS, POS0, PPORE, PRES, SDEV, SEFF,
-                                     STRAIN, TFAIL)
+from engine.particles.fields import (DYNAMIC, FAILED, GPLANE, KIND, MAT, POS, POS0, PPORE, PRES, SATDEG, SDEV,
+                                     SEFF, STRAIN, TFAIL)
 from engine.physics.elasticity import full_tensor, symmetric_eigen
 
 NONE = 0
@@ -48,7 +50,7 @@ def apply_failure_pointwise(real, ints, n, table, time):
         vectors = np.empty((3, 3))
         full_tensor(real[SDEV:SDEV + 6, i], sigma)
         for a in range(3):
-            sigma[a, a] += real[PPORE, i] - real[PRES, i]  # sigma' = -P I + s + p_pore I
+            sigma[a, a] += real[SATDEG, i] * real[PPORE, i] - real[PRES, i]  # sigma' = -P I + s + S_r p_pore I
         symmetric_eigen(sigma, values, vectors)
         real[SEFF, i] = values.max()
         criterion = int(row[M.FAILURE])

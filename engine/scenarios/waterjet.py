@@ -128,6 +128,7 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     pore_mass = sat.porosity * water.density * dx ** dim  # the water of one cell's pore space [kg (/m in 2D)]
     pore_masses = pore_mass * pore_mass_factors(pores, dx, dim)
     if len(pores):
+        materials.table[r_id, M.POROSITY] = sat.porosity  # the pore space S_r is measured in (Bishop 1959)
         blocks.append(ParticleBlock(points=pores, kind=DYNAMIC, material_id=w_id,
                                     density=np.full(len(pores), rho_pore), mass=pore_masses, phase=PORE_WATER))
     buffer_pts = _jet_points(spec, spec.standoff, spec.standoff + jet["buffer"])

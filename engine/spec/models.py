@@ -323,8 +323,9 @@ class SaturationSpec(Frozen):
     cells: 'bcc' at every cell (the body centre of each cube of 8 rock particles in 3D, of each square of 4
     in 2D), 'checkered' at alternating cells (half as many). A pore particle carries the water mass of one
     cell's pore space, m = porosity x rho_w x dx^dim, at density rho_w(initial_pore_pressure), i.e. volume
-    porosity x dx^dim: 'bcc' fills the porosity, 'checkered' half of it (partial saturation). Rock particles
-    keep their mass rho_rock dx^dim (rho_rock = the preset's bulk density).
+    porosity x dx^dim: 'bcc' fills the porosity, 'checkered' half of it (partial saturation, degree of
+    saturation S_r ~ 0.5, which weights the pore pressure in the effective stress: Bishop 1959). Rock
+    particles keep their mass rho_rock dx^dim (rho_rock = the preset's bulk density).
     """
 
     state: Literal["dry", "saturated"] = Field("dry", description="'dry': no pore water; 'saturated': pore "

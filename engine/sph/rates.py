@@ -14,7 +14,9 @@ One gather loop over neighbours serves water and solids (paper 000: "the same pa
 - pore water against rock (paper 000 eq. 16): rock–pore-water pairs take the pair factor
   (p_i + p_a) / (rho_i rho_a), whose pore-water half is eq. 16 and which replaces eq. 12's p_a / rho_a^2
   for those pairs, with the matching continuity rho_i sum V_j v_ij . grad W (Colagrossi & Landrini 2003);
-  each rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure.
+  each rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure,
+  and its degree of saturation S_r (pore-water volume fraction over the rock's porosity, at most 1; Bishop
+  1959) to saturation_degree: 1 where the pores are full (bcc), ~0.5 where half of them are (checkered).
 Wall particles carry an extrapolated pressure and the density and mass it gives in their neighbours'
 EOS (engine.boundaries.walls); a wall neighbour j of particle i takes i's material parameters.
 """
@@ -27,8 +29,8 @@ import numpy as np
 from engine._jit import inline, pair_kernel, prange
 from engine.particles import materials as M
 from engine.particles.fields import (ACC, DENERGY, DRHO, DSDEV, DSTRAIN, DYNAMIC, FAILED, GPLANE, KIND, MASS,
-                                     MAT, PHASE, PORE_WATER, POS, PPORE, PRES, RHO, SDEV, VBC, VEL, WALL, WALLCOND,
-                                     XSPH, FREE_SLIP)
+                                     MAT, PHASE, PORE_WATER, POS, PPORE, PRES, RHO, SATDEG, SDEV, VBC, VEL, WALL,
+                                     WALLCOND, XSPH, FREE_SLIP)
 from engine.physics.elasticity import full_tensor, jaumann_rate
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import neighbour_rows
@@ -78,6 +80,9 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
     grad_v[:, :] = 0.0
     pore_w = 0.0  # sum over pore-water neighbours of V_a W_ia and V_a p_a W_ia (pore pressure, Shepard)
     pore_pw = 0.0
+    porous_i = solid_i and row_i[M.POROSITY] > 0.0
+    # sum of V_j W_ij over rock neighbours and i itself: the rock volume that S_r's pore volume is measured in
+    solid_w = kernel_value(0.0, prm.kernel, prm.sigma) * real[MASS, i] / rho_i if porous_i else 0.0
     pore_i = ints[PHASE, i] == PORE_WATER
     n_pairs = 0
     n_ranges = neighbour_rows(xi, yi, zi, grid, prm.support, ranges)
@@ -164,6 +169,8 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
                     sx -= w * vx
                     sy -= w * vy
                     sz -= w * vz
+            if porous_i and solid_j:
+                solid_w += kernel_value(r / h, prm.kernel, prm.sigma) * vol_j
             if solid_i and (solid_j or wall_j):
                 for a in range(3):  # grad_v[a, b] = sum V_j (v_j - v_i)_a dW/dx_b
                     va = -(vx if a == 0 else (vy if a == 1 else vz))
@@ -183,6 +190,7 @@ def _rates_of(real, ints, i, grid, table, art_stress, prm, ranges, s_i, grad_v, 
     real[XSPH + 2, i] = prm.xsph_epsilon * sz
     if solid_i:
         real[PPORE, i] = pore_pw / pore_w if pore_w > 0.0 else 0.0
+        real[SATDEG, i] = min(pore_w / (row_i[M.POROSITY] * solid_w), 1.0) if porous_i else 0.0
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[M.SHEAR], ds)
         for k in range(6):

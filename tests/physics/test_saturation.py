@@ -5,8 +5,11 @@
    acceleration is exactly eq. 16 (hand-computed here in NumPy) plus gravity, eq. 16 cancels in the
    interior, and the interior stays at rest while the unconfined faces (where pore water pushes on free rock)
    start to move.
-2. Trends on the small 2D waterjet of tests/physics/test_waterjet.py (4 x 3 mm block, 15 us): bcc gives a
-   larger excavated ratio than checkered (paper: 0.698 % vs 0.479 %), saturated a wider entrance than dry.
+2. Trends (paper: bcc excavates more than checkered, 0.698 % vs 0.479 %; saturated entrance wider than dry):
+   under the paper's critical strain on the small 2D waterjet of tests/physics/test_waterjet.py (4 x 3 mm,
+   15 us) they are NOT reproduced (strict xfails with the numbers); under the tensile criterion on Bishop's
+   effective stress in a 3D quarter model both are (slow tests).
+3. Degree of saturation S_r (Bishop's chi) against a NumPy sum; the failure criterion on effective stress.
 """
 from __future__ import annotations
 
@@ -18,7 +21,7 @@ from engine.particles.fields import DYNAMIC, PORE_WATER
 from engine.runner import run_scenario
 from engine.scenarios.waterjet import build_waterjet, pore_points
 from engine.spec.models import FailureSpec, SaturationSpec, WaterjetSpec
-from engine.sph.kernels import kernel_dwdr
+from engine.sph.kernels import kernel_dwdr, kernel_value
 
 SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
              rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5)  # = test_waterjet.SMALL
@@ -117,6 +120,35 @@ def test_pore_pressure_at_rest_eq16():
     assert np.abs(pp[deep] / P0 - 1.0).max() < 1e-2, pp[deep]  # tolerance 1 % (same tail)
 
 
+def test_degree_of_saturation_bishop():
+    """S_r = sum_a V_a W_ia / (n sum_r V_r W_ir) (pore-water over pore volume, rock sum with i itself), at most
+    1: hand-computed in NumPy on interior rock of a checkered block (rtol 1e-9), ~0.5 there (half the cells
+    hold water: 0.5 within 5 %), and 1 in the interior of a bcc block (full pores)."""
+    means = {}
+    for pattern in ("bcc", "checkered"):
+        spec = WaterjetSpec(**{**SMALL, "standoff": 3.0e-3, "prefill_column": False},
+                            saturation=SaturationSpec(state="saturated", pattern=pattern))
+        sim = Simulation(build_waterjet(spec))
+        sim.initialise()
+        prm = sim.state.params
+        pos, kind, phase = sim.field("position"), sim.field("kind"), sim.field("phase")
+        vol = sim.field("mass") / sim.field("density")
+        rock = (sim.field("material_id") == sim.state.materials.id_of("rock")) & (kind == DYNAMIC)
+        pore = phase == PORE_WATER
+        x, z, s = pos[:, 0], pos[:, 2], prm.support
+        interior = rock & (x > s) & (x < 2.0e-3 - s) & (z < -s) & (z > -3.0e-3 + s)
+        s_r = sim.field("saturation_degree")
+        for i in np.flatnonzero(interior)[::7]:
+            q = np.linalg.norm(pos - pos[i], axis=1) / prm.h
+            w = np.array([kernel_value(v, prm.kernel, prm.sigma) if v < 2.0 else 0.0 for v in q])
+            expected = min(np.sum(vol[pore] * w[pore]) / (0.2 * np.sum(vol[rock] * w[rock])), 1.0)
+            assert s_r[i] == pytest.approx(expected, rel=1e-9), (pattern, i)
+        means[pattern] = s_r[interior].mean()
+        assert sim.field("pore_pressure")[interior] == pytest.approx(0.0, abs=1.0)  # 0 Pa gauge at rest
+    assert means["bcc"] == pytest.approx(1.0, rel=1e-9)
+    assert means["checkered"] == pytest.approx(0.5, rel=0.05), means
+
+
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """Dry, bcc and checkered under the same 244.9 m/s jet (critical strain 0.06, repulsion on)."""
@@ -156,38 +188,61 @@ TENSILE_3D = dict(dimension=3, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, 
                   failure=FailureSpec(criterion="max_principal_stress", threshold=3.5e6))
 
 
+@pytest.fixture(scope="module")
+def tensile_runs(tmp_path_factory):
+    """Dry, bcc and checkered in the 3D quarter model of TENSILE_3D (about 1, 4 and 3 minutes on 2 cores)."""
+    saturated = {p: SaturationSpec(state="saturated", pattern=p) for p in ("bcc", "checkered")}
+    return {"dry": _run(tmp_path_factory, "t3d_dry", **{**SMALL, **TENSILE_3D}),
+            **{p: _run(tmp_path_factory, f"t3d_{p}", **{**SMALL, **TENSILE_3D}, saturation=sat)
+               for p, sat in saturated.items()}}
+
+
 @pytest.mark.slow
-def test_saturated_excavates_wider_under_the_effective_stress_criterion(tmp_path_factory):
-    """Paper 000 §4.2/§4.4's explanation (pore pressure lowers the effective stress that holds the rock), under
-    the first-strength-theory criterion on EFFECTIVE stress (paper 003 §3.1; Kimachi tensile strength 3.5 MPa,
-    a literature value): 3D quarter model, 6 x 6 x 2.5 mm, 15 us, absorbing sides. Measured: entrance dry
-    4.62 mm vs bcc 4.93 mm, excavated 12.3 % vs 19.0 %. Not the paper's criterion: it used the critical
-    strain, under which the trend is not reproduced (the xfails above)."""
-    dry = _run(tmp_path_factory, "t3d_dry", **{**SMALL, **TENSILE_3D})
-    bcc = _run(tmp_path_factory, "t3d_bcc", **{**SMALL, **TENSILE_3D},
-               saturation=SaturationSpec(state="saturated", pattern="bcc"))
+def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_runs):
+    """Paper 000 §4.4 (saturated entrance wider than dry) through its §4.2 explanation (pore pressure lowers the
+    effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE stress
+    (paper 003 §3.1; Kimachi tensile strength 3.5 MPa, a literature value): 3D quarter model, 6 x 6 x 2.5 mm,
+    15 us, absorbing sides. Measured: entrance dry 4.62 mm vs bcc 4.93 mm, excavated 12.3 % vs 19.1 %. Not
+    the paper's criterion: it used the critical strain, under which the trend is not reproduced (xfails)."""
+    dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
     assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
     assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
 
 
+@pytest.mark.slow
+def test_bcc_excavates_more_than_checkered_under_the_effective_stress_criterion(tensile_runs):
+    """Paper 000 §4.2: more pore water (bcc) excavates more than checkered (paper: 0.698 % vs 0.479 %), same
+    runs as above. Checkered fills half of each cell's pore space, so its degree of saturation is ~0.5 and
+    Bishop's effective stress (chi = S_r) takes half its pore pressure. Measured: excavated dry 12.3 % <
+    checkered 17.4 % < bcc 19.1 %, mean S_r of wet intact rock 0.46 vs 0.91. Without the S_r weighting
+    (Terzaghi for both) checkered came out at 20.6 %, above bcc: this test fails then. No constant tuned."""
+    runs = tensile_runs
+    assert runs["bcc"]["excavated_ratio_percent"] > runs["checkered"]["excavated_ratio_percent"], runs
+    assert runs["checkered"]["excavated_ratio_percent"] > runs["dry"]["excavated_ratio_percent"], runs
+    s_r = {p: runs[p]["saturation"]["mean_saturation_degree"] for p in ("bcc", "checkered")}
+    assert s_r["checkered"] < 0.6 < 0.85 < s_r["bcc"] <= 1.0, s_r
+
+
 def test_failure_sees_effective_stress():
-    """Terzaghi, tension positive: sigma' = -P I + s + p_pore I. Both particles: s_xz = 3 MPa under 1 MPa
-    pressure (total max principal 2 MPa < 3 MPa strength); particle 1 also has 1.5 MPa pore pressure ->
-    effective max principal 3.5 MPa >= 3 MPa: only it fails. Exact comparisons (value >= threshold)."""
+    """Bishop (1959) effective stress with chi = S_r, tension positive: sigma' = -P I + s + S_r p_pore I. All
+    particles: s_xz = 3 MPa under 1 MPa pressure (total max principal 2 MPa < 3 MPa strength). Particle 1 has
+    1.5 MPa pore pressure in full pores (S_r = 1, Terzaghi) -> 3.5 MPa >= 3 MPa: it fails. Particle 2 has the
+    same pore pressure in half-full pores (S_r = 0.5) -> 2.75 MPa: intact. Exact comparisons."""
     from engine.particles.materials import build_material_table
     from engine.particles.particle_set import allocate, field_view, set_field
     from engine.physics.failure import apply_failure_pointwise
     from engine.spec.presets import preset
     rock = preset("kimachi_sandstone", failure={"criterion": "max_principal_stress", "threshold": 3.0e6})
     table = build_material_table({"rock": rock}, 1.0).table
-    real, ints = allocate(2)
-    set_field(real, ints, "kind", np.full(2, DYNAMIC))
-    sdev = np.zeros((2, 6))
+    real, ints = allocate(3)
+    set_field(real, ints, "kind", np.full(3, DYNAMIC))
+    sdev = np.zeros((3, 6))
     sdev[:, 4] = 3.0e6
     set_field(real, ints, "deviatoric_stress", sdev)
-    set_field(real, ints, "pressure", np.array([1.0e6, 1.0e6]))
-    set_field(real, ints, "pore_pressure", np.array([0.0, 1.5e6]))
-    apply_failure_pointwise(real, ints, 2, table, 0.0)
-    assert list(field_view(real, ints, "failed", 2)) == [0, 1]
-    seff = field_view(real, ints, "effective_principal_stress", 2)
-    assert seff[0] == pytest.approx(2.0e6, rel=1e-9) and seff[1] == pytest.approx(3.5e6, rel=1e-9)
+    set_field(real, ints, "pressure", np.full(3, 1.0e6))
+    set_field(real, ints, "pore_pressure", np.array([0.0, 1.5e6, 1.5e6]))
+    set_field(real, ints, "saturation_degree", np.array([0.0, 1.0, 0.5]))
+    apply_failure_pointwise(real, ints, 3, table, 0.0)
+    assert list(field_view(real, ints, "failed", 3)) == [0, 1, 0]
+    seff = field_view(real, ints, "effective_principal_stress", 3)
+    assert seff == pytest.approx([2.0e6, 3.5e6, 2.75e6], rel=1e-9)
