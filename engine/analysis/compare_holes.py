@@ -1,5 +1,6 @@
-"""Dry vs saturated boreholes side by side (paper 000 Figs. 9-10): runs the same 2D waterjet on dry and on
-saturated rock and draws the final cross-sections (mirrored about the jet axis) into one PNG.
+"""Dry vs saturated boreholes side by side (paper 000 Figs. 9-10): runs the same waterjet on dry and on
+saturated rock and draws the final cross-sections (3D: the slab |y| <= dx; mirrored about the jet axis)
+into one PNG. The 3D example waterjet_saturated_3d.toml is the case that reproduces the paper's trends.
 
     python -m engine.analysis.compare_holes OUT_DIR [--spec engine/spec/examples/waterjet_saturated_2d.toml]
         [--set end_time=1.5e-5 ...] [--patterns bcc checkered] [--reuse]
@@ -23,7 +24,7 @@ def _panel(ax, run_dir: Path, metrics: dict, label: str, dx: float) -> None:
     pos, mat, kind, phase = d["position"], d["material_id"], d["kind"], d["phase"]
     failed, pos0 = d["failed"], d["initial_position"]
     rock_id = 1  # build_material_table({"water", "rock"}): rock is id 1
-    dyn = kind == DYNAMIC
+    dyn = (kind == DYNAMIC) & (np.abs(pos[:, 1]) <= dx)  # 3D: the slab along the plane y = 0 (2D: all)
     rock = dyn & (mat == rock_id)
     removed = np.zeros(len(pos), bool)
     removed[rock] = removed_mask(pos[rock], pos0[rock], failed[rock], dx)
