@@ -203,7 +203,9 @@ def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_
     effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE stress
     (paper 003 §3.1; Kimachi tensile strength 3.5 MPa, a literature value): 3D quarter model, 6 x 6 x 2.5 mm,
     15 us, absorbing sides. Measured: entrance dry 4.62 mm vs bcc 4.93 mm, excavated 12.3 % vs 19.1 %. Not
-    the paper's criterion: it used the critical strain, under which the trend is not reproduced (xfails)."""
+    the paper's criterion: it used the critical strain, under which the trend is not reproduced (xfails).
+    The entrance margin is 3 spacings: in a 10 x 10 x 4 mm block (not in CI, 16 min) the entrances tie at
+    4.93 mm while bcc still excavates more (removed particles 4262 vs 2907, depth 1.8 vs 1.5 mm)."""
     dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
     assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
     assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
