@@ -112,8 +112,9 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
 def _saturation_facts(sim, rock: np.ndarray, intact: np.ndarray) -> dict:
     """Pore-water facts of the final state (paper 000 §2.3, §3.2): the builder's placement facts (pattern,
     porosity, pore-water particle count and mass) plus the mean pore pressure and mean degree of saturation
-    S_r of intact rock particles that still have pore-water neighbours, the mean pressure of the pore-water particles, how many of them left
-    the block (z > 0) and the largest principal effective stress of intact rock."""
+    S_r of intact rock particles that still have pore-water neighbours, the mean pressure of the pore-water
+    particles, how many of them left the block (z > 0) and the largest principal effective stress of intact
+    rock."""
     from engine.particles.fields import PORE_WATER
     facts = dict(sim.state.resolved.get("saturation", {"state": "dry"}))
     kind = sim.field("kind")
