@@ -366,7 +366,7 @@ class _Scene:
         cloud[title] = 1.0e6 * np.asarray(self.data["failure_time"], dtype=np.float64)[shown & failed]
         plotter.add_mesh(cloud, scalars=title, cmap="viridis", scalar_bar_args=self._bar_args(title),
                          **self._point_style())
-        self._section_view(plotter, np.column_stack([start[shown, 0], 0.0 * start[shown, 0], start[shown, 2]]))
+        self._section_view(plotter, start[shown])
         self._title(plotter, "Failure time at initial positions (grey: intact)")
         return self._save(plotter, png)
 

@@ -141,7 +141,8 @@ def test_degree_of_saturation_bishop():
         for i in np.flatnonzero(interior)[::7]:
             q = np.linalg.norm(pos - pos[i], axis=1) / prm.h
             w = np.array([kernel_value(v, prm.kernel, prm.sigma) if v < 2.0 else 0.0 for v in q])
-            expected = min(np.sum(vol[pore] * w[pore]) / (0.2 * np.sum(vol[rock] * w[rock])), 1.0)
+            n = spec.saturation.porosity
+            expected = min(np.sum(vol[pore] * w[pore]) / (n * np.sum(vol[rock] * w[rock])), 1.0)
             assert s_r[i] == pytest.approx(expected, rel=1e-9), (pattern, i)
         means[pattern] = s_r[interior].mean()
         assert sim.field("pore_pressure")[interior] == pytest.approx(0.0, abs=1.0)  # 0 Pa gauge at rest
