@@ -43,9 +43,9 @@ def _panel(ax, run_dir: Path, metrics: dict, label: str, dx: float) -> None:
     ax.set_xlim(-half - 0.2, half + 0.2)
     ax.set_ylim(-depth - 0.2, 1.0)
     ax.set_xlabel("x [mm]")
-    ax.set_title(f"{label}\nexcavated {metrics['excavated_ratio_percent']:.2f} %, entrance "
-                 f"{metrics['entrance_diameter_m'] * 1e3:.2f} mm, depth {metrics['crater_depth_m'] * 1e3:.2f} mm",
-                 fontsize=9)
+    ax.set_title(f"{label}\nexcavated {metrics['excavated_ratio_percent']:.2f} %, depth "
+                 f"{metrics['crater_depth_m'] * 1e3:.2f} mm\nentrance {metrics['entrance_diameter_m'] * 1e3:.2f} mm "
+                 f"(area-equivalent {metrics['entrance_equivalent_diameter_m'] * 1e3:.2f} mm)", fontsize=9)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -81,7 +81,8 @@ def main(argv: list[str] | None = None) -> int:
             metrics, status = result.metrics, result.status
         m = metrics["scenario"]
         print(name, status, {k: m[k] for k in ("excavated_ratio_percent", "entrance_diameter_m",
-                                                        "crater_depth_m", "removed_particles")},
+                                                        "entrance_equivalent_diameter_m", "crater_depth_m",
+                                                        "removed_particles")},
               m["saturation"].get("pore_water_particles"), m["saturation"].get("mean_pore_pressure_pa"))
         _panel(ax, args.out_dir / name, m, "dry" if name == "dry" else f"saturated ({name})",
                spec.particle_spacing)

@@ -10,6 +10,10 @@ Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in
 - crater profile: for radial bins of width dx, the deepest bottom edge of removed cells in the bin
   (0 where none), written as crater_profile.csv (radius_m = bin centre, depth_m);
 - entrance diameter: 2 x (outer edge r0 + dx/2 of the farthest removed cell in the top layer z0 > -dx);
+- equivalent entrance diameter: the diameter of the opening with the same removed top-layer area (3D: a
+  circle of area 4 N_top dx^2, so 4 dx sqrt(N_top / pi); 2D: the removed width 2 N_top dx). It counts every
+  removed top-layer cell, so it moves smoothly with the crater instead of in whole-cell steps of its
+  farthest cell (the entrance diameter above is an extreme value);
 - crater volume: removed cells x dx^dim, mirrored to the full jet (2D: x 2, an area per unit thickness
   in m^2 = m^3/m; 3D: x 4, m^3);
 - excavated ratio: removed rock mass / initial rock mass x 100 % (paper 000's "excavated ratio"; the
@@ -60,9 +64,11 @@ def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension:
     np.maximum.at(profile, bins[removed], bottom[removed])
     top = removed & (z0 > -dx)
     diameter = 2.0 * float((r0[top] + 0.5 * dx).max()) if top.any() else 0.0
+    n_top = int(top.sum())
+    equivalent = 4.0 * dx * float(np.sqrt(n_top / np.pi)) if dimension == 3 else 2.0 * n_top * dx
     depth = float(profile[0])
     mirror = 2.0 if dimension == 2 else 4.0
-    return {"depth_m": depth, "entrance_diameter_m": diameter,
+    return {"depth_m": depth, "entrance_diameter_m": diameter, "entrance_equivalent_diameter_m": equivalent,
             "volume": mirror * float(removed.sum()) * dx ** dimension,
             "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
 
@@ -92,6 +98,7 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
     return {
         "crater_depth_m": geom["depth_m"],
         "entrance_diameter_m": diameter,
+        "entrance_equivalent_diameter_m": geom["entrance_equivalent_diameter_m"],
         "crater_volume": geom["volume"],
         "crater_volume_unit": "m^2 (area per unit thickness, plane strain)" if dim == 2 else "m^3",
         "excavated_ratio_percent": 100.0 * float(mass[removed].sum() / mass.sum()) if len(mass) else 0.0,

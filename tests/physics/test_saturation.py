@@ -203,12 +203,16 @@ def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_
     """Paper 000 §4.4 (saturated entrance wider than dry) through its §4.2 explanation (pore pressure lowers the
     effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE stress
     (paper 003 §3.1; Kimachi tensile strength 3.5 MPa, a literature value): 3D quarter model, 6 x 6 x 2.5 mm,
-    15 us, absorbing sides. Measured: entrance dry 4.62 mm vs bcc 4.93 mm, excavated 12.3 % vs 19.1 %. Not
-    the paper's criterion: it used the critical strain, under which the trend is not reproduced (xfails).
-    The entrance margin is 3 spacings: in a 10 x 10 x 4 mm block (not in CI, 16 min) the entrances tie at
-    4.93 mm while bcc still excavates more (removed particles 4262 vs 2907, depth 1.8 vs 1.5 mm)."""
+    15 us, absorbing sides. Not the paper's criterion: it used the critical strain, under which the trend is
+    not reproduced (xfails). Measured: excavated 12.3 % vs 19.1 %; entrance (farthest removed top-layer cell)
+    4.62 vs 4.93 mm, only 3 spacings apart; equivalent entrance (from the removed top-layer area, 390 vs 457
+    cells) 4.46 vs 4.82 mm. Block-size check (10 x 10 x 4 mm, not in CI, 16 min a run): the farthest cells tie
+    at 4.93 mm, the equivalent entrances stay apart, 4.50 vs 4.81 mm (398 vs 455 cells), and bcc still
+    excavates more (removed particles 4262 vs 2907, depth 1.8 vs 1.5 mm). Hence the area margin is asserted
+    (at least 5 %, measured 8 %) besides the extreme value."""
     dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
     assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
+    assert bcc["entrance_equivalent_diameter_m"] > 1.05 * dry["entrance_equivalent_diameter_m"], (dry, bcc)
     assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
 
 

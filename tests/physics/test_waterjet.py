@@ -32,10 +32,12 @@ def base(tmp_path_factory):
 
 
 def test_outputs_are_complete(base, tmp_path_factory):
-    for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume", "excavated_ratio_percent",
-                "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa"):
+    for key in ("crater_depth_m", "entrance_diameter_m", "entrance_equivalent_diameter_m", "crater_volume",
+                "excavated_ratio_percent", "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa"):
         assert key in base
     assert base["failed_particles"] > 0
+    # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell
+    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"]
     # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
 

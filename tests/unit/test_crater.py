@@ -29,8 +29,28 @@ def test_columnar_crater_geometry():
     g = crater_geometry(pos0, removed, 1.0, 2)
     assert g["depth_m"] == 3.0
     assert g["entrance_diameter_m"] == 4.0  # 2 x outer edge of the top-layer cell at r = 1.5
+    assert g["entrance_equivalent_diameter_m"] == 4.0  # two removed top-layer half-model cells, mirrored
     assert g["volume"] == 2.0 * 4  # four half-model cells, mirrored
     assert list(g["profile_depth_m"][:3]) == [3.0, 1.0, 0.0]
+
+
+def test_equivalent_entrance_counts_area_not_the_farthest_cell():
+    """3D quarter model, dx = 1: a removed disc r0 < 20 in the top layer has an equivalent diameter of 40 within
+    the lattice's staircase (1 %); one stray removed cell at r0 = 30 moves the extreme-value entrance diameter
+    to 61 but the equivalent one by 1 / (2 N_top) = 0.16 % (N_top = 316)."""
+    x, y = np.meshgrid(np.arange(40) + 0.5, np.arange(40) + 0.5, indexing="ij")
+    pos0 = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, -0.5)])
+    r0 = np.hypot(pos0[:, 0], pos0[:, 1])
+    disc = r0 < 20.0
+    g = crater_geometry(pos0, disc, 1.0, 3)
+    assert g["entrance_equivalent_diameter_m"] == pytest.approx(40.0, rel=0.01)
+    assert g["entrance_diameter_m"] == pytest.approx(2.0 * (r0[disc].max() + 0.5))
+    stray = disc.copy()
+    stray[np.argmin(np.abs(r0 - 30.0))] = True
+    h = crater_geometry(pos0, stray, 1.0, 3)
+    assert h["entrance_diameter_m"] == pytest.approx(61.0, abs=0.2)
+    assert int(disc.sum()) == 316
+    assert h["entrance_equivalent_diameter_m"] == pytest.approx(g["entrance_equivalent_diameter_m"], rel=2e-3)
 
 
 def test_stress_invariants():
