@@ -209,7 +209,10 @@ def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_
     cells) 4.46 vs 4.82 mm. Block-size check (10 x 10 x 4 mm, not in CI, 16 min a run): the farthest cells tie
     at 4.93 mm, the equivalent entrances stay apart, 4.50 vs 4.81 mm (398 vs 455 cells), and bcc still
     excavates more (removed particles 4262 vs 2907, depth 1.8 vs 1.5 mm). Hence the area margin is asserted
-    (at least 5 %, measured 8 %) besides the extreme value."""
+    (at least 5 %, measured 8 %) besides the extreme value. At dx = 0.05 mm (not in CI, about 70 min)
+    bcc still excavates more (35.8 vs 28.3 %) but the entrances split (farthest 5.61 vs 5.54 mm,
+    area-equivalent 5.34 vs 5.40 mm) as both craters reach the absorbing sides: the entrance trend is a
+    few per cent, shown at this resolution (README, saturated rock)."""
     dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
     assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
     assert bcc["entrance_equivalent_diameter_m"] > 1.05 * dry["entrance_equivalent_diameter_m"], (dry, bcc)
