@@ -13,7 +13,7 @@ _ENGINE_DIR = Path(__file__).parent
 
 
 # Folders (and files) whose source is compiled or read by compiled code.
-_COMPILED = ("_jit.py", "errors.py", "particles", "sph", "physics", "boundaries", "integrate", "analysis")
+_COMPILED = ("_jit.py", "errors.py", "particles", "materials", "sph", "boundaries", "integrate", "analysis")
 
 
 def _source_hash() -> str:

@@ -17,14 +17,13 @@ import numpy as np
 
 from engine import errors
 from engine._jit import thread_count
-from engine.analysis.metrics import scenario_metrics
 from engine.analysis.stress import stress_invariants
 from engine.integrate.simulation import Simulation
 from engine.io.files import read_csv_rows, write_csv, write_json
 from engine.io.vtkhdf import VTKHDFWriter
 from engine.particles.fields import OUTFLOW
 from engine.particles.particle_set import output_fields
-from engine.scenarios import build
+from engine.scenarios import build, scenario_metrics
 from engine.spec.models import ScenarioBase
 
 RESULT = "result.h5"

@@ -2,13 +2,13 @@
 from __future__ import annotations
 
 import json
-import os
 import re
 import shutil
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
+
+from engine.io.files import write_atomic  # one atomic-write rule for results and job files
 
 RESULT_FILES: dict[str, str] = {
     "spec.json": "application/json",
@@ -32,21 +32,6 @@ def is_image_name(name: str) -> bool:
     """True for a plain `*.png` file name (no path, not hidden)."""
     return bool(_IMAGE_NAME.match(name))
 
-
-def write_atomic(path: Path, data: bytes) -> None:
-    """Write `data` to a temporary file beside `path`, fsync it, then rename it over `path`:
-    a reader sees the old file or the whole new one, never a part."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def write_json_atomic(path: Path, obj: Any) -> None:

@@ -22,9 +22,6 @@ from jobs.queue import JobNotFound, JobQueue, StateConflict
 
 Mode = Literal["product", "zip"]
 DEFAULT_MAX_POINTS = 256
-WATERJET_METRICS = ("scenario.crater_depth_m", "scenario.entrance_diameter_m", "scenario.crater_volume",
-                    "scenario.peak_impact_pressure_pa", "run.wall_time_s")
-GENERIC_METRICS = ("run.particles", "run.steps", "run.simulated_time_s", "run.wall_time_s")
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS sweeps (
@@ -152,8 +149,10 @@ def point_name(index: int, values: dict[str, Any]) -> str:
 
 
 def default_metrics(base_spec: dict[str, Any]) -> list[str]:
-    """The metrics a sweep tabulates unless told: crater metrics for waterjet runs, run statistics else."""
-    return list(WATERJET_METRICS if base_spec.get("scenario") == "waterjet" else GENERIC_METRICS)
+    """The metrics a sweep tabulates unless told: the scenario's DEFAULT_METRICS (its schema's
+    x-default-metrics); run statistics for an unknown scenario (validation then names it)."""
+    from engine.spec import SCENARIO_MODELS, ScenarioBase  # numba-free; imported where used, like parse_spec
+    return list(SCENARIO_MODELS.get(base_spec.get("scenario", "custom"), ScenarioBase).DEFAULT_METRICS)
 
 
 def metric_value(metrics: dict[str, Any], path: str) -> Any:

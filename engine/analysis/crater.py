@@ -28,23 +28,11 @@ from pathlib import Path
 
 import numpy as np
 
+from engine.analysis.stress import stress_invariants
 from engine.io.files import write_csv
 from engine.particles.fields import DYNAMIC, OUTFLOW
 
 REMOVAL_DISPLACEMENT = 0.5  # removed: failed and moved more than this many spacings from its site [-]
-
-
-def stress_invariants(pressure: np.ndarray, sdev: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Von Mises stress [Pa] and largest principal total stress (tension positive) [Pa] per particle.
-
-    sdev: (n, 6) deviatoric stress xx, yy, zz, xy, xz, yz; total stress sigma = -p I + s."""
-    s = np.asarray(sdev, float).reshape(-1, 6)
-    j2 = 0.5 * (s[:, 0] ** 2 + s[:, 1] ** 2 + s[:, 2] ** 2) + s[:, 3] ** 2 + s[:, 4] ** 2 + s[:, 5] ** 2
-    sigma = np.zeros((len(s), 3, 3))
-    for k, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))):
-        sigma[:, a, b] = sigma[:, b, a] = s[:, k]
-    sigma[:, [0, 1, 2], [0, 1, 2]] -= np.asarray(pressure, float).reshape(-1, 1)
-    return np.sqrt(3.0 * j2), np.linalg.eigvalsh(sigma)[:, -1]
 
 
 def removed_mask(pos: np.ndarray, pos0: np.ndarray, failed: np.ndarray, dx: float) -> np.ndarray:
@@ -87,7 +75,8 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
     write_csv(Path(out_dir) / "crater_profile.csv", ["radius_m", "depth_m"],
               np.column_stack([geom["profile_radius_m"], geom["profile_depth_m"]]).tolist())
     ejected = removed & (pos[:, 2] > 0.0)
-    von_mises, principal = stress_invariants(sim.field("pressure")[rock], sim.field("deviatoric_stress")[rock])
+    invariants = stress_invariants(sim.field("deviatoric_stress")[rock], sim.field("pressure")[rock])
+    von_mises, principal = invariants["von_mises_stress"], invariants["max_principal_stress"]
     intact = failed == 0
     table = np.array(rows) if rows else np.empty((0, len(columns)))
     peak = None

@@ -1,8 +1,7 @@
-"""Scenario metrics for metrics.json: one function per scenario kind, registered by its tag."""
+"""Metrics of the `custom` scenario (the registry in engine.scenarios picks each kind's metrics)."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -28,16 +27,3 @@ def custom_metrics(spec, sim, rows: list[list[float]], columns: list[str], out_d
             probes[name] = {"peak_pressure_pa": None, "peak_time_s": None}
     out["probes"] = probes
     return out
-
-
-def _waterjet(spec, sim, rows, columns, out_dir: Path) -> dict:
-    from engine.analysis.crater import waterjet_metrics
-    return waterjet_metrics(spec, sim, rows, columns, out_dir)
-
-
-METRICS: dict[str, Callable] = {"custom": custom_metrics, "waterjet": _waterjet}
-
-
-def scenario_metrics(spec, sim, rows, columns, out_dir: Path) -> dict:
-    """Metrics of the spec's scenario kind."""
-    return METRICS[spec.scenario](spec, sim, rows, columns, out_dir)

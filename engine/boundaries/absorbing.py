@@ -15,34 +15,45 @@ multiplies velocity), so walls behind the layer still hold the block.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from engine._jit import parallel_kernel, prange
-from engine.particles import materials as M
+from engine.materials.table import RHO0, SHEAR, SOUND
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, POS, VEL
 
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
-def layer_arrays(layers, material_names: tuple[str, ...]) -> dict:
-    """Geometry fields of the time loop for a list of spec AbsorbingLayer (names -> material mask)."""
+class AbsorbingLayers(NamedTuple):
+    """Sponge layers inside faces of the model."""
+
+    axis: np.ndarray  # (n_layers,) int64 axis index of each layer's face normal
+    face: np.ndarray  # (n_layers,) face coordinate [m]
+    inward: np.ndarray  # (n_layers,) +1: the model lies at larger coordinates than the face, else -1
+    thickness: np.ndarray  # (n_layers,) [m]
+    strength: np.ndarray  # (n_layers,) k [-]
+    mask: np.ndarray  # (n_layers, n_materials) int64: 1 where the layer damps that material
+
+
+def absorbing_layers(layers, material_names: tuple[str, ...]) -> AbsorbingLayers:
+    """AbsorbingLayers of a list of spec AbsorbingLayer (material names -> mask)."""
     mask = np.zeros((len(layers), max(len(material_names), 1)), dtype=np.int64)
     for k, layer in enumerate(layers):
         for m, name in enumerate(material_names):
             mask[k, m] = 1 if (not layer.materials or name in layer.materials) else 0
-    return {"absorb_axis": np.array([AXES[l.axis] for l in layers], dtype=np.int64),
-            "absorb_face": np.array([l.face for l in layers], dtype=np.float64),
-            "absorb_inward": np.array([1.0 if l.side == "lower" else -1.0 for l in layers], dtype=np.float64),
-            "absorb_thickness": np.array([l.thickness for l in layers], dtype=np.float64),
-            "absorb_strength": np.array([l.strength for l in layers], dtype=np.float64),
-            "absorb_mask": mask}
+    return AbsorbingLayers(axis=np.array([AXES[l.axis] for l in layers], dtype=np.int64),
+                           face=np.array([l.face for l in layers], dtype=np.float64),
+                           inward=np.array([1.0 if l.side == "lower" else -1.0 for l in layers], dtype=np.float64),
+                           thickness=np.array([l.thickness for l in layers], dtype=np.float64),
+                           strength=np.array([l.strength for l in layers], dtype=np.float64), mask=mask)
 
 
 @parallel_kernel
-def damp_absorbing_layers(real, ints, n, table, geo, dt):
+def damp_absorbing_layers(real, ints, n, table, layers, dt):
     """Damp the velocity of every dynamic, non-ghost particle inside an absorbing layer."""
-    n_layers = geo.absorb_axis.size
+    n_layers = layers.axis.size
     if n_layers == 0:
         return
     for i in prange(n):
@@ -50,16 +61,16 @@ def damp_absorbing_layers(real, ints, n, table, geo, dt):
             continue
         mat = ints[MAT, i]
         row = table[mat]
-        c_shear = math.sqrt(row[M.SHEAR] / row[M.RHO0])
+        c_shear = math.sqrt(row[SHEAR] / row[RHO0])
         for k in range(n_layers):
-            thickness = geo.absorb_thickness[k]
-            axis = geo.absorb_axis[k]
-            depth = geo.absorb_inward[k] * (real[POS + axis, i] - geo.absorb_face[k])
-            if geo.absorb_mask[k, mat] == 0 or depth >= thickness:
+            thickness = layers.thickness[k]
+            axis = layers.axis[k]
+            depth = layers.inward[k] * (real[POS + axis, i] - layers.face[k])
+            if layers.mask[k, mat] == 0 or depth >= thickness:
                 continue
             ramp = 1.0 - max(depth, 0.0) / thickness
-            rate = geo.absorb_strength[k] / thickness * ramp * ramp * dt
-            normal = math.exp(-rate * row[M.SOUND])
+            rate = layers.strength[k] / thickness * ramp * ramp * dt
+            normal = math.exp(-rate * row[SOUND])
             tangential = math.exp(-rate * c_shear)
             for a in range(3):
                 real[VEL + a, i] *= normal if a == axis else tangential

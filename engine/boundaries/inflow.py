@@ -1,36 +1,76 @@
-"""Nozzle inflow by a buffer of particles moving at the prescribed jet velocity.
+"""Nozzle inflow by a buffer of particles moving at the scheduled jet velocity.
 
 Buffer particles (kind INFLOW) sit inside the nozzle, a few kernel supports long, and act as neighbours
-of the jet's leading particles. Each step they advance by v dt; one that crosses the nozzle exit plane
-becomes an ordinary fluid particle and, while the jet runs, a new buffer particle takes its place one
-buffer length upstream, so the jet is fed continuously.
+of the jet's leading particles. Each step they move at the schedule's speed along the jet; one that
+crosses the nozzle exit plane becomes an ordinary fluid particle and, while the jet is on, a new buffer
+particle takes its place one buffer length upstream, so the jet is fed continuously. The schedule is a
+list of periods (start, end, speed): between periods the nozzle is shut (the buffer rests), so a pulsed
+jet is data, not code.
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
+import numpy as np
+
 from engine import errors
-from engine._jit import serial
+from engine._jit import inline, serial
 from engine.particles.fields import DYNAMIC, GPLANE, INFLOW, KIND, POS, POS0, VEL
 
 
+class Inflow(NamedTuple):
+    """A nozzle: exit plane, jet direction, buffer length and the on-periods of its schedule."""
+
+    active: bool  # False: no nozzle
+    exit: np.ndarray  # (3,) a point of the nozzle exit plane [m]
+    direction: np.ndarray  # (3,) unit jet direction
+    buffer_length: float  # buffer length along the jet [m]
+    schedule: np.ndarray  # (n_periods, 3): start [s], end [s], jet speed [m/s]; shut outside the periods
+
+
+def no_inflow() -> Inflow:
+    """The Inflow of a scenario without a nozzle."""
+    return Inflow(active=False, exit=np.zeros(3), direction=np.array([0.0, 0.0, -1.0]), buffer_length=0.0,
+                  schedule=np.zeros((0, 3)))
+
+
+def nozzle(exit_point, direction, buffer_length: float, periods) -> Inflow:
+    """An Inflow from its exit point [m], direction, buffer length [m] and (start, end, speed) periods."""
+    return Inflow(active=True, exit=np.asarray(exit_point, dtype=np.float64),
+                  direction=np.asarray(direction, dtype=np.float64), buffer_length=float(buffer_length),
+                  schedule=np.asarray(periods, dtype=np.float64).reshape(-1, 3))
+
+
+@inline
+def scheduled_speed(schedule, time):
+    """Jet speed [m/s] at `time` [s]: that of the period holding it, 0 while the nozzle is shut."""
+    for k in range(schedule.shape[0]):
+        if schedule[k, 0] <= time < schedule[k, 1]:
+            return schedule[k, 2]
+    return 0.0
+
+
 @serial
-def advance_inflow(real, ints, n, geo, dt, time, flags):
+def advance_inflow(real, ints, n, inflow, dt, time, flags):
     """Move buffer particles, release those past the exit and refill; returns the new particle count."""
-    if not geo.has_inflow:
+    if not inflow.active:
         return n
     total = n
     capacity = real.shape[1]
-    d = geo.inflow_direction
+    d = inflow.direction
+    speed = scheduled_speed(inflow.schedule, time)
     for i in range(n):
         if ints[KIND, i] != INFLOW or ints[GPLANE, i] >= 0:
             continue
         past = 0.0
         for a in range(3):
+            real[VEL + a, i] = speed * d[a]
             real[POS + a, i] += dt * real[VEL + a, i]
-            past += (real[POS + a, i] - geo.inflow_exit[a]) * d[a]
+            past += (real[POS + a, i] - inflow.exit[a]) * d[a]
         if past < 0.0:
             continue
         ints[KIND, i] = DYNAMIC
-        if time >= geo.inflow_stop_time:
+        if speed <= 0.0:
             continue
         if total >= capacity:
             flags[errors.CAPACITY] = 1
@@ -39,7 +79,7 @@ def advance_inflow(real, ints, n, geo, dt, time, flags):
         ints[:, total] = ints[:, i]
         ints[KIND, total] = INFLOW
         for a in range(3):
-            real[POS + a, total] -= geo.inflow_buffer_length * d[a]
+            real[POS + a, total] -= inflow.buffer_length * d[a]
             real[POS0 + a, total] = real[POS + a, total]
         total += 1
     return total

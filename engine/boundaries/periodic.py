@@ -8,15 +8,35 @@ earlier images, so two periodic axes also produce the corner images.
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
+import numpy as np
+
 from engine._jit import parallel_kernel, prange, serial
 from engine.boundaries.symmetry import append_copy
 from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0
 
 
+class PeriodicAxes(NamedTuple):
+    """Periodic axes and their faces."""
+
+    axis: np.ndarray  # (n_periodic,) int64 axis index 0..2
+    lower: np.ndarray  # (n_periodic,) lower face [m]
+    upper: np.ndarray  # (n_periodic,) upper face [m]; the period is upper - lower
+
+
+def periodic_axes(axes: list[tuple[int, float, float]]) -> PeriodicAxes:
+    """PeriodicAxes from (axis index, lower [m], upper [m]) triples."""
+    return PeriodicAxes(axis=np.array([a for a, _, _ in axes], dtype=np.int64),
+                        lower=np.array([lo for _, lo, _ in axes], dtype=np.float64),
+                        upper=np.array([hi for _, _, hi in axes], dtype=np.float64))
+
+
 @parallel_kernel
-def wrap_periodic(real, ints, n, axis, lower, upper):
+def wrap_periodic(real, ints, n, periodic):
     """Move particles that left [lower, upper) on a periodic axis back by one period (initial position too,
     so travel distances stay continuous)."""
+    axis, lower, upper = periodic.axis, periodic.lower, periodic.upper
     for i in prange(n):
         if ints[GPLANE, i] >= 0 or ints[KIND, i] == OUTFLOW:
             continue
@@ -29,8 +49,9 @@ def wrap_periodic(real, ints, n, axis, lower, upper):
 
 
 @serial
-def add_periodic_images(real, ints, n, axis, lower, upper, support, first_index, flags):
+def add_periodic_images(real, ints, n, periodic, support, first_index, flags):
     """Append the images of particles within `support` of a periodic face; returns the new count."""
+    axis, lower, upper = periodic.axis, periodic.lower, periodic.upper
     total = n
     for k in range(axis.size):
         a = axis[k]

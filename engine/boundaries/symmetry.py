@@ -7,6 +7,10 @@ index in ghost_plane. Planes are applied in order over particles and earlier gho
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
+import numpy as np
+
 from engine import errors
 from engine._jit import inline, serial
 from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
@@ -14,6 +18,19 @@ from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC,
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
 _FLIP_A = (3, 3, 4)
 _FLIP_B = (4, 5, 5)
+
+
+class SymmetryPlanes(NamedTuple):
+    """Mirror planes normal to coordinate axes."""
+
+    axis: np.ndarray  # (n_planes,) int64 axis index 0..2
+    position: np.ndarray  # (n_planes,) plane coordinate [m]
+
+
+def symmetry_planes(planes: list[tuple[int, float]]) -> SymmetryPlanes:
+    """SymmetryPlanes from (axis index, position [m]) pairs."""
+    return SymmetryPlanes(axis=np.array([a for a, _ in planes], dtype=np.int64),
+                          position=np.array([p for _, p in planes], dtype=np.float64))
 
 
 @inline
@@ -30,12 +47,12 @@ def append_copy(real, ints, src, dst, ghost_index, flags):
 
 
 @serial
-def add_symmetry_ghosts(real, ints, n, plane_axis, plane_position, support, flags):
+def add_symmetry_ghosts(real, ints, n, planes, support, flags):
     """Append ghosts after the n particles; returns the new particle count."""
     total = n
-    for k in range(plane_axis.size):
-        a = plane_axis[k]
-        c = plane_position[k]
+    for k in range(planes.axis.size):
+        a = planes.axis[k]
+        c = planes.position[k]
         upto = total
         for i in range(upto):
             d = real[POS + a, i] - c

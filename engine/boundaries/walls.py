@@ -10,20 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from engine._jit import inline, parallel_kernel, prange
-from engine.particles import materials as M
+from engine.materials.dispatch import density_at_pressure
+from engine.materials.table import RHO0
 from engine.particles.fields import DYNAMIC, KIND, MASS, MAT, POS, PRES, RHO, VBC, VEL, WALL
 from engine.sph.kernels import kernel_value
-from engine.sph.neighbours import neighbour_rows
-from engine.sph.rates import BLOCK
-from engine.physics import eos
-
-
-@inline
-def density_in_eos(p, row):
-    """The density a pressure p gives in a material's EOS [kg/m^3]."""
-    if row[M.EOS] == eos.TAIT:
-        return eos.tait_density(p, row[M.RHO0], row[M.STIFF], row[M.GAMMA])
-    return eos.hooke_density(p, row[M.RHO0], row[M.STIFF])
+from engine.sph.neighbours import BLOCK, neighbour_rows
 
 
 @parallel_kernel
@@ -64,12 +55,12 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges):
             vz += real[VEL + 2, f] * wgt
     if w_sum > 0.0:
         real[PRES, w] = max(p_sum / w_sum, 0.0)  # a wall pushes, never pulls fluid (no tension)
-        real[RHO, w] = density_in_eos(real[PRES, w], table[mat])
+        real[RHO, w] = density_at_pressure(real[PRES, w], 0.0, table[mat])
         real[VBC, w] = -vx / w_sum
         real[VBC + 1, w] = -vy / w_sum
         real[VBC + 2, w] = -vz / w_sum
     else:
         real[PRES, w] = 0.0
-        real[RHO, w] = table[mat, M.RHO0]
+        real[RHO, w] = table[mat, RHO0]
         real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0
     real[MASS, w] = real[RHO, w] * prm.particle_volume

@@ -8,12 +8,15 @@ rates (one force evaluation per step):
   2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled
   3. neighbours: periodic wrap, counting sort by cell (ghosts dropped), symmetry ghosts and periodic
      images appended, sorted again
-  4. pressure from density (EOS), artificial stress; wall pressure and velocity extrapolated
+  4. pressure and sound speed from the state (each material's law, engine.materials.dispatch), what a
+     failed solid carries, artificial stress; wall pressure and velocity extrapolated
   5. rates(n+1): continuity, momentum, energy, stress rate
-  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); absorbing layers damp
-     v; failure criteria
-  7. dt for the next step from the CFL, force and viscous limits; stability flags
-  8. diagnostics and probes sampled every `sample_interval` of simulated time
+  6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); absorbing layers damp v
+  7. constitutive update: each solid law's return map, then the failure criteria
+     (engine.materials.update)
+  8. dt for the next step from the CFL (sound speed at the current state), force and viscous limits;
+     stability flags
+  9. diagnostics and probes sampled every `sample_interval` of simulated time
 """
 from __future__ import annotations
 
@@ -30,7 +33,7 @@ from engine.boundaries.symmetry import add_symmetry_ghosts
 from engine.boundaries.walls import extrapolate_walls_pairwise
 from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
 from engine.integrate.timestep import stable_dt
-from engine.physics.failure import apply_failure_pointwise
+from engine.materials.update import update_material_state_pointwise
 from engine.sph.neighbours import sort_by_cell
 from engine.sph.rates import compute_rates_pairwise
 
@@ -53,34 +56,6 @@ class Buffers(NamedTuple):
     flags: np.ndarray  # (errors.N_FLAGS,) int64
 
 
-class Geometry(NamedTuple):
-    """Fixed geometry of the time loop: symmetry planes, probe points and the nozzle inflow."""
-
-    plane_axis: np.ndarray  # (n_planes,) int64 axis index 0..2
-    plane_position: np.ndarray  # (n_planes,) [m]
-    probes: np.ndarray  # (n_probes, 3) [m]
-    has_inflow: bool
-    inflow_exit: np.ndarray  # (3,) a point of the nozzle exit plane [m]
-    inflow_direction: np.ndarray  # (3,) unit jet direction
-    inflow_buffer_length: float  # buffer length along the jet [m]
-    inflow_stop_time: float  # no refill after this time [s]
-    absorb_axis: np.ndarray  # (n_layers,) int64 axis index of each absorbing layer's face normal
-    absorb_face: np.ndarray  # (n_layers,) face coordinate [m]
-    absorb_inward: np.ndarray  # (n_layers,) +1: the model lies at larger coordinates than the face, else -1
-    absorb_thickness: np.ndarray  # (n_layers,) [m]
-    absorb_strength: np.ndarray  # (n_layers,) k of engine.boundaries.absorbing [-]
-    absorb_mask: np.ndarray  # (n_layers, n_materials) int64: 1 where the layer damps that material
-    period_axis: np.ndarray  # (n_periodic,) int64 axis index of each periodic axis
-    period_lower: np.ndarray  # (n_periodic,) lower face [m]
-    period_upper: np.ndarray  # (n_periodic,) upper face [m]; the period is upper - lower
-
-
-def no_inflow() -> dict:
-    """Geometry fields of a scenario without a nozzle."""
-    return {"has_inflow": False, "inflow_exit": np.zeros(3), "inflow_direction": np.array([0.0, 0.0, -1.0]),
-            "inflow_buffer_length": 0.0, "inflow_stop_time": 0.0}
-
-
 @parallel_kernel
 def _copy(src, dst, n):
     for k in prange(n):
@@ -89,17 +64,16 @@ def _copy(src, dst, n):
 
 
 @serial
-def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, prm, geo):
+def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, classes, prm, geo):
     """Steps 3–5: neighbours, pressure, walls, rates. Returns (particles, pairs, data_in_alt)."""
-    if geo.period_axis.size > 0:
-        wrap_periodic(real, ints, n, geo.period_axis, geo.period_lower, geo.period_upper)
+    if geo.periodic.axis.size > 0:
+        wrap_periodic(real, ints, n, geo.periodic)
     n = sort_by_cell(real, ints, alt_r, alt_i, n, grid, True, prm.outflow, bufs.cells, bufs.order, bufs.counts,
                      bufs.flags)
     in_alt = True
-    if geo.plane_axis.size > 0 or geo.period_axis.size > 0:
-        n = add_symmetry_ghosts(alt_r, alt_i, n, geo.plane_axis, geo.plane_position, prm.support, bufs.flags)
-        n = add_periodic_images(alt_r, alt_i, n, geo.period_axis, geo.period_lower, geo.period_upper, prm.support,
-                                geo.plane_axis.size, bufs.flags)
+    if geo.symmetry.axis.size > 0 or geo.periodic.axis.size > 0:
+        n = add_symmetry_ghosts(alt_r, alt_i, n, geo.symmetry, prm.support, bufs.flags)
+        n = add_periodic_images(alt_r, alt_i, n, geo.periodic, prm.support, geo.symmetry.axis.size, bufs.flags)
         n = sort_by_cell(alt_r, alt_i, real, ints, n, grid, False, prm.outflow, bufs.cells, bufs.order, bufs.counts,
                          bufs.flags)
         in_alt = False
@@ -107,7 +81,7 @@ def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, prm, geo):
     cur_i = alt_i if in_alt else ints
     update_pressure_pointwise(cur_r, cur_i, n, table, bufs.art_stress)
     extrapolate_walls_pairwise(cur_r, cur_i, n, grid, table, prm)
-    pairs = compute_rates_pairwise(cur_r, cur_i, n, grid, table, bufs.art_stress, prm)
+    pairs = compute_rates_pairwise(cur_r, cur_i, n, grid, table, classes, bufs.art_stress, prm)
     return n, pairs, in_alt
 
 
@@ -131,10 +105,10 @@ def _sample(real, ints, n, grid, prm, geo, clock, counters, diag):
 
 
 @serial
-def initialise(bufs, grid, table, prm, geo, clock, counters, diag):
+def initialise(bufs, grid, table, classes, prm, geo, clock, counters, diag):
     """Neighbours, rates, the first dt and the first diagnostics row of a fresh or resumed state."""
     n, pairs, in_alt = _evaluate(bufs.real, bufs.ints, bufs.real_alt, bufs.ints_alt, counters[COUNT], bufs,
-                                 grid, table, prm, geo)
+                                 grid, table, classes, prm, geo)
     if in_alt:
         _copy(bufs.real_alt, bufs.real, n)
         _copy(bufs.ints_alt, bufs.ints, n)
@@ -146,7 +120,7 @@ def initialise(bufs, grid, table, prm, geo, clock, counters, diag):
 
 
 @serial
-def advance(bufs, grid, table, prm, geo, t_stop, max_steps, sample_interval, clock, counters, diag):
+def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_interval, clock, counters, diag):
     """Run steps until t_stop [s], max_steps or a stability flag; state stays in bufs.real/ints."""
     cur_r, cur_i, alt_r, alt_i = bufs.real, bufs.ints, bufs.real_alt, bufs.ints_alt
     n = counters[COUNT]
@@ -156,16 +130,16 @@ def advance(bufs, grid, table, prm, geo, t_stop, max_steps, sample_interval, clo
             break
         dt = min(clock[DT], t_stop - clock[T])
         kick_drift_pointwise(cur_r, cur_i, n, dt)
-        n = advance_inflow(cur_r, cur_i, n, geo, dt, clock[T], bufs.flags)
-        n, pairs, in_alt = _evaluate(cur_r, cur_i, alt_r, alt_i, n, bufs, grid, table, prm, geo)
+        n = advance_inflow(cur_r, cur_i, n, geo.inflow, dt, clock[T], bufs.flags)
+        n, pairs, in_alt = _evaluate(cur_r, cur_i, alt_r, alt_i, n, bufs, grid, table, classes, prm, geo)
         if in_alt:
             cur_r, alt_r = alt_r, cur_r
             cur_i, alt_i = alt_i, cur_i
             swapped = not swapped
         kick_pointwise(cur_r, cur_i, n, dt)
-        damp_absorbing_layers(cur_r, cur_i, n, table, geo, dt)
+        damp_absorbing_layers(cur_r, cur_i, n, table, geo.absorbing, dt)
         clock[T] += dt
-        apply_failure_pointwise(cur_r, cur_i, n, table, clock[T])
+        update_material_state_pointwise(cur_r, cur_i, n, table, clock[T], dt)
         counters[STEPS] += 1
         counters[PAIRS] += pairs
         new_dt, limit = stable_dt(cur_r, cur_i, n, table, prm, bufs.flags)

@@ -4,38 +4,59 @@ from __future__ import annotations
 import numpy as np
 
 from engine._jit import parallel_kernel, prange
-from engine.particles import materials as M
-from engine.particles.fields import (ACC, ACC_PREV, DENERGY, DRHO, DRHO_PREV, DSDEV, DSDEV_PREV, DSTRAIN, DYNAMIC,
-                                     ENERGY, FAILED, GPLANE, HELD, KIND, MAT, POS, PRES, RHO, SDEV, STRAIN, VEL,
-                                     XSPH)
-from engine.physics import eos
-from engine.physics.elasticity import artificial_stress, full_tensor
+from engine.materials import dispatch, failure
+from engine.materials.elastic import artificial_stress
+from engine.materials.table import ART_STRESS, IS_SOLID
+from engine.materials.tensor import full_tensor
+from engine.particles.fields import (
+    ACC,
+    ACC_PREV,
+    CSOUND,
+    DENERGY,
+    DRHO,
+    DRHO_PREV,
+    DSDEV,
+    DSDEV_PREV,
+    DSTRAIN,
+    DYNAMIC,
+    ENERGY,
+    GPLANE,
+    HELD,
+    KIND,
+    MAT,
+    POS,
+    PRES,
+    RHO,
+    SDEV,
+    STRAIN,
+    VEL,
+    XSPH,
+)
 
 
 @parallel_kernel
 def update_pressure_pointwise(real, ints, n, table, art_stress):
-    """Pressure from density for every dynamic particle (ghosts included), and the artificial stress of
-    intact solids. A failed solid carries no tension (pressure clipped at 0) and no deviatoric stress."""
+    """Pressure and sound speed from the state for every dynamic particle (ghosts included), what a failed
+    solid carries (engine.materials.failure.relieve), and the artificial stress of intact solids."""
     for i in prange(n):
         if ints[KIND, i] != DYNAMIC:
             continue
         row = table[ints[MAT, i]]
         rho = real[RHO, i]
-        if row[M.EOS] == eos.TAIT:
-            p = eos.tait_pressure(rho, row[M.RHO0], row[M.STIFF], row[M.GAMMA])
-        else:
-            p = eos.hooke_pressure(rho, row[M.RHO0], row[M.STIFF])
-        if row[M.IS_SOLID] > 0.0 and ints[FAILED, i] != 0:
-            p = max(p, 0.0)
-            real[SDEV:SDEV + 6, i] = 0.0
+        p, c = dispatch.pressure_and_sound_speed(rho, real[ENERGY, i], row)
+        solid = row[IS_SOLID] > 0.0
+        failed = solid and failure.is_failed(ints, i)
+        if failed:
+            p = failure.relieve(real, i, p)
         real[PRES, i] = p
+        real[CSOUND, i] = c
         art_stress[:, i] = 0.0
-        if row[M.IS_SOLID] > 0.0 and row[M.ART_STRESS] > 0.0 and ints[FAILED, i] == 0:
+        if solid and row[ART_STRESS] > 0.0 and not failed:
             sigma = np.empty((3, 3))
             full_tensor(real[SDEV:SDEV + 6, i], sigma)
             for a in range(3):
                 sigma[a, a] -= p
-            artificial_stress(sigma, rho, row[M.ART_STRESS], art_stress[:, i])
+            artificial_stress(sigma, rho, row[ART_STRESS], art_stress[:, i])
 
 
 @parallel_kernel

@@ -11,9 +11,11 @@ from engine import errors
 from engine.analysis.diagnostics import PROBE_QUANTITIES, TOTAL_COLUMNS
 from engine.integrate import loop
 from engine.integrate.timestep import LIMIT_NAMES
+from engine.io.files import atomic_file
 from engine.particles.fields import GPLANE
 from engine.particles.particle_set import checkpoint_fields, field_view, set_field
 from engine.scenarios.state import InitialState
+from engine.sph.pairs import pair_class_matrix
 
 SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval
 CHUNK_WALL_S = 0.3  # target wall time of one compiled chunk (sets how often progress and cancel are seen)
@@ -24,6 +26,7 @@ class Simulation:
 
     def __init__(self, state: InitialState):
         self.state = state
+        self.pair_classes = pair_class_matrix(state.materials.table)
         self.clock = np.zeros(3)
         self.counters = np.zeros(5, dtype=np.int64)
         self.counters[loop.COUNT] = state.n
@@ -62,7 +65,7 @@ class Simulation:
 
     def _args(self):
         s = self.state
-        return s.buffers, s.grid, s.materials.table, s.params, s.geometry
+        return s.buffers, s.grid, s.materials.table, self.pair_classes, s.params, s.geometry
 
     def initialise(self) -> None:
         """Neighbours, rates and the first dt (call once, after building or restoring)."""
@@ -120,11 +123,10 @@ class Simulation:
 
     # ------------------------------------------------------------ checkpoint
     def save_checkpoint(self, path: Path) -> None:
-        """Write the restartable state atomically (write, then rename)."""
+        """Write the restartable state atomically (engine.io.files.atomic_file)."""
         arrays = {name: self.field(name) for name in checkpoint_fields()}
-        tmp = path.with_suffix(".tmp.npz")
-        np.savez(tmp, clock=self.clock, counters=self.counters, **arrays)
-        tmp.replace(path)
+        with atomic_file(path) as f:
+            np.savez(f, clock=self.clock, counters=self.counters, **arrays)
 
     def load_checkpoint(self, path: Path) -> None:
         """Restore a state saved by save_checkpoint (ghosts are rebuilt by initialise)."""

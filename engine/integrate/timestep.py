@@ -1,7 +1,8 @@
 """The adaptive time step and the stability checks that go with it.
 
 dt = min(cfl h / max(c_i + |v_i|), 0.25 sqrt(h / max|a_i|), 0.125 h^2 / max nu_i)
-(Monaghan 1992 CFL and force limits; Morris et al. 1997 viscous limit). The binding limit is reported.
+(Monaghan 1992 CFL and force limits; Morris et al. 1997 viscous limit), c_i the sound speed at the
+particle's current state (a stiffening law shortens dt). The binding limit is reported.
 """
 from __future__ import annotations
 
@@ -9,8 +10,8 @@ import math
 
 from engine import errors
 from engine._jit import parallel_kernel, prange, serial
-from engine.particles import materials as M
-from engine.particles.fields import ACC, DYNAMIC, GPLANE, KIND, MAT, POS, RHO, VEL
+from engine.materials.table import VISC
+from engine.particles.fields import ACC, CSOUND, DYNAMIC, GPLANE, KIND, MAT, POS, RHO, VEL
 
 CFL_LIMIT = 0
 FORCE_LIMIT = 1
@@ -38,10 +39,9 @@ def _reduce(real, ints, n, table):
         if rho <= 0.0:
             nonpositive += 1
             continue
-        row = table[ints[MAT, i]]
-        signal = max(signal, row[M.SOUND] + math.sqrt(v2))
+        signal = max(signal, real[CSOUND, i] + math.sqrt(v2))
         acc = max(acc, math.sqrt(a2))
-        nu = max(nu, row[M.VISC] / rho)
+        nu = max(nu, table[ints[MAT, i], VISC] / rho)
     return signal, acc, nu, bad, nonpositive
 
 

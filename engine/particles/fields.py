@@ -33,16 +33,17 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("density_rate", 1, np.float64, "kg/(m^3 s)", False, False),
     FieldDef("density_rate_previous", 1, np.float64, "kg/(m^3 s)", False, False),
     FieldDef("pressure", 1, np.float64, "Pa", True),
+    FieldDef("sound_speed", 1, np.float64, "m/s", False, False),  # at the current state (EOS pass), for the CFL
     FieldDef("mass", 1, np.float64, "kg", True),
     FieldDef("deviatoric_stress", 6, np.float64, "Pa", True),  # xx, yy, zz, xy, xz, yz
     FieldDef("deviatoric_stress_rate", 6, np.float64, "Pa/s", False, False),
     FieldDef("deviatoric_stress_rate_previous", 6, np.float64, "Pa/s", False, False),
     FieldDef("strain", 1, np.float64, "-", True),  # accumulated equivalent strain
     FieldDef("strain_rate", 1, np.float64, "1/s", False, False),  # equivalent strain rate
-    FieldDef("damage", 1, np.float64, "-", True),
+    FieldDef("damage", 1, np.float64, "-", True),  # no law computes it yet (stays 0)
     FieldDef("internal_energy", 1, np.float64, "J/kg", True),
     FieldDef("internal_energy_rate", 1, np.float64, "W/kg", False, False),
-    FieldDef("temperature", 1, np.float64, "K", True),
+    FieldDef("temperature", 1, np.float64, "K", True),  # set at build (293.15 K); no law evolves it yet
     FieldDef("initial_position", 3, np.float64, "m", True),
     FieldDef("failure_time", 1, np.float64, "s", True),  # -1 while intact
     # pore pressure of a rock particle: Shepard mean of its pore-water neighbours' pressure (0 without any)
@@ -97,6 +98,7 @@ RHO = ROW["density"]
 DRHO = ROW["density_rate"]
 DRHO_PREV = ROW["density_rate_previous"]
 PRES = ROW["pressure"]
+CSOUND = ROW["sound_speed"]
 MASS = ROW["mass"]
 SDEV = ROW["deviatoric_stress"]
 DSDEV = ROW["deviatoric_stress_rate"]

@@ -1,30 +1,41 @@
-"""Scenario builders: one per scenario kind, spec -> InitialState.
+"""The builder-side scenario registry: for each scenario kind, its builder (spec -> InitialState), its
+particle-count estimator (numba-free, for the service's caps) and its metrics (final state -> metrics.json).
 
-Builders are imported on first use (they pull in the compiled engine); estimators are numba-free, so
-`estimate_particle_count` is cheap for the service.
+Targets are "module:function" strings imported on first use, so importing this registry pulls in neither
+the compiled engine nor the analysis; the spec-side registry is engine.spec.SCENARIO_MODELS.
 """
 from __future__ import annotations
 
 import importlib
+from pathlib import Path
 
 from engine.spec.models import ScenarioBase
 
-BUILDERS: dict[str, str] = {"custom": "engine.scenarios.custom:build_custom",
-                            "waterjet": "engine.scenarios.waterjet:build_waterjet"}
-ESTIMATORS: dict[str, str] = {"custom": "engine.scenarios.estimate:estimate_custom",
-                              "waterjet": "engine.scenarios.estimate:estimate_waterjet"}
+SCENARIOS: dict[str, dict[str, str]] = {
+    "custom": {"build": "engine.scenarios.custom:build_custom",
+               "estimate": "engine.scenarios.estimate:estimate_custom",
+               "metrics": "engine.analysis.metrics:custom_metrics"},
+    "waterjet": {"build": "engine.scenarios.waterjet:build_waterjet",
+                 "estimate": "engine.scenarios.estimate:estimate_waterjet",
+                 "metrics": "engine.analysis.crater:waterjet_metrics"},
+}
 
 
-def _resolve(target: str):
-    module, _, name = target.partition(":")
+def _resolve(scenario: str, role: str):
+    module, _, name = SCENARIOS[scenario][role].partition(":")
     return getattr(importlib.import_module(module), name)
 
 
 def build(spec: ScenarioBase):
     """The particle set (engine.scenarios.state.InitialState) of any scenario."""
-    return _resolve(BUILDERS[spec.scenario])(spec)
+    return _resolve(spec.scenario, "build")(spec)
 
 
 def estimate_particle_count(spec: ScenarioBase) -> int:
     """Particles the scenario will have at most, from sizes alone (no arrays), for caps."""
-    return _resolve(ESTIMATORS[spec.scenario])(spec)
+    return _resolve(spec.scenario, "estimate")(spec)
+
+
+def scenario_metrics(spec: ScenarioBase, sim, rows: list[list[float]], columns: list[str], out_dir: Path) -> dict:
+    """The `scenario` section of metrics.json for the spec's scenario kind."""
+    return _resolve(spec.scenario, "metrics")(spec, sim, rows, columns, out_dir)

@@ -5,9 +5,9 @@ import math
 
 import numpy as np
 
-from engine.particles import materials as M
+from engine.materials.build import build_material_table
+from engine.materials.table import IS_SOLID
 from engine.particles.fields import DYNAMIC, FREE_SLIP, NO_SLIP, WALL
-from engine.particles.materials import build_material_table
 from engine.scenarios import geometry as geo
 from engine.scenarios.state import InitialState, ParticleBlock, assemble, hydrostatic_density
 from engine.spec.models import BoxBody, CustomSpec, Tank, WallBox
@@ -61,7 +61,7 @@ def build_custom(spec: CustomSpec) -> InitialState:
         row = materials.table[mid]
         velocity = spec.vector(body.velocity, "velocity")
         density = None
-        if row[M.IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts) \
+        if row[IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts) \
                 and not periodic_along_gravity:
             density = hydrostatic_density(pts, pts[:, 2].max() + 0.5 * dx, row, spec.gravity)
         blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density,

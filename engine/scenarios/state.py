@@ -6,13 +6,16 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from engine import errors
-from engine.boundaries.absorbing import layer_arrays
-from engine.integrate.loop import Buffers, Geometry, no_inflow
-from engine.particles import materials as M
+from engine.boundaries.absorbing import absorbing_layers
+from engine.boundaries.inflow import Inflow, no_inflow
+from engine.boundaries.periodic import periodic_axes
+from engine.boundaries.setup import Geometry
+from engine.boundaries.symmetry import symmetry_planes
+from engine.integrate.loop import Buffers
+from engine.materials.dispatch import densities_at_pressures
+from engine.materials.table import IS_SOLID, RHO0, SOUND, MaterialTable
 from engine.particles.fields import DYNAMIC, WALL
-from engine.particles.materials import MaterialTable
 from engine.particles.particle_set import allocate, set_field
-from engine.physics import eos
 from engine.spec.models import ScenarioBase
 from engine.sph.kernels import KERNELS, SUPPORT, kernel_value, normalisation
 from engine.sph.neighbours import CellGrid, make_grid
@@ -66,11 +69,10 @@ def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0
 
 
 def hydrostatic_density(points: np.ndarray, top: float, row: np.ndarray, gravity: float) -> np.ndarray:
-    """Density [kg/m^3] of fluid at rest under a free surface at z = top (Tait EOS inverted)."""
-    p = row[M.RHO0] * gravity * np.maximum(top - points[:, 2], 0.0)
-    if row[M.EOS] != eos.TAIT:
-        return np.full(len(points), row[M.RHO0])
-    return row[M.RHO0] * (1.0 + p / row[M.STIFF]) ** (1.0 / row[M.GAMMA])
+    """Density [kg/m^3] of fluid at rest under a free surface at z = top (its EOS inverted); solids: rho0."""
+    if row[IS_SOLID] > 0.0:
+        return np.full(len(points), row[RHO0])
+    return densities_at_pressures(row[RHO0] * gravity * np.maximum(top - points[:, 2], 0.0), row)
 
 
 def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[np.ndarray, np.ndarray]:
@@ -86,12 +88,11 @@ def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[
 def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: MaterialTable, *,
              planes: list[tuple[int, float]], domain: tuple[np.ndarray, np.ndarray] | None,
              extra_capacity: int = 0, repulsion=(0.0, 0.0), resolved: dict | None = None,
-             inflow: dict | None = None, absorbing: list | None = None,
+             inflow: Inflow | None = None, absorbing: list | None = None,
              periodic: list[tuple[int, float, float]] | None = None) -> InitialState:
     """Pack particle blocks into buffers sized for ghosts and `extra_capacity` more particles.
 
-    `inflow` gives the Geometry inflow fields (see engine.integrate.loop.no_inflow) of a nozzle whose
-    buffer particles are blocks of kind INFLOW moving at the jet velocity; `absorbing` lists the spec's
+    `inflow` is the nozzle (engine.boundaries.inflow) whose buffer particles are blocks of kind INFLOW; `absorbing` lists the spec's
     AbsorbingLayer models (engine.boundaries.absorbing); `periodic` the (axis, lower, upper) of periodic axes."""
     points = np.concatenate([b.points for b in blocks])
     n = len(points)
@@ -107,7 +108,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
     for b in blocks:
         count = len(b.points)
         row = materials.table[b.material_id]
-        rho = b.density if b.density is not None else np.full(count, row[M.RHO0])
+        rho = b.density if b.density is not None else np.full(count, row[RHO0])
         set_field(real, ints, "position", b.points, start)
         set_field(real, ints, "initial_position", b.points, start)
         set_field(real, ints, "velocity", np.tile(b.velocity, (count, 1)), start)
@@ -127,16 +128,13 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
                       order=np.empty(capacity, np.int64), counts=np.empty(grid.start.size + 1, np.int64),
                       flags=errors.new_flags())
     probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
-    geometry = Geometry(plane_axis=np.array([a for a, _ in planes], dtype=np.int64),
-                        plane_position=np.array([p for _, p in planes], dtype=np.float64), probes=probes,
-                        **(inflow or no_inflow()), **layer_arrays(absorbing or [], materials.names),
-                        period_axis=np.array([a for a, _, _ in periodic], dtype=np.int64),
-                        period_lower=np.array([lo_ for _, lo_, _ in periodic], dtype=np.float64),
-                        period_upper=np.array([hi_ for _, _, hi_ in periodic], dtype=np.float64))
+    geometry = Geometry(symmetry=symmetry_planes(planes), periodic=periodic_axes(periodic),
+                        absorbing=absorbing_layers(absorbing or [], materials.names),
+                        inflow=inflow or no_inflow(), probes=probes)
     info = {"smoothing_length_m": prm.h, "particles": n, "dynamic_particles": int(sum(
         len(b.points) for b in blocks if b.kind == DYNAMIC)), "wall_particles": int(sum(
             len(b.points) for b in blocks if b.kind == WALL)), "capacity": capacity,
-        "sound_speed_m_s": {name: float(materials.table[i, M.SOUND]) for i, name in enumerate(materials.names)},
+        "sound_speed_m_s": {name: float(materials.table[i, SOUND]) for i, name in enumerate(materials.names)},
         "domain_lower_m": lo.tolist(), "domain_upper_m": hi.tolist(), **(resolved or {})}
     return InitialState(spec=spec, buffers=buffers, n=n, materials=materials, params=prm, grid=grid,
                         geometry=geometry, probe_names=[p.name for p in spec.probes], resolved=info)

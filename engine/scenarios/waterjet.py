@@ -14,13 +14,15 @@ import math
 
 import numpy as np
 
-from engine.particles import materials as M
+from engine.boundaries.inflow import nozzle
+from engine.materials.build import build_material_table
+from engine.materials.dispatch import density_at_pressure
+from engine.materials.table import POROSITY
 from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, PORE_WATER, WALL
-from engine.particles.materials import build_material_table
-from engine.physics import eos
 from engine.scenarios import geometry as geo
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
-from engine.spec.models import AbsorbingLayer, FluidMaterial, WaterjetSpec
+from engine.spec.materials import FluidMaterial
+from engine.spec.models import AbsorbingLayer, WaterjetSpec
 from engine.sph.kernels import SUPPORT
 
 BUFFER_SUPPORTS = 2  # nozzle buffer length in kernel supports (the released front sees a full support)
@@ -110,7 +112,7 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     dx, dim = spec.particle_spacing, spec.dimension
     jet = jet_geometry(spec)
     v = jet["velocity"]
-    water = FluidMaterial(sound_speed=spec.water_sound_speed or 10.0 * v)
+    water = FluidMaterial(sound_speed=spec.resolved_water_sound_speed)
     rock = spec.rock_material()
     materials = build_material_table({"water": water, "rock": rock}, v)
     w_id, r_id = materials.id_of("water"), materials.id_of("rock")
@@ -123,12 +125,11 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
               ParticleBlock(points=rock_pts, kind=DYNAMIC, material_id=r_id)]
     sat = spec.saturation
     pores = pore_points(spec)
-    row_w = materials.table[w_id]
-    rho_pore = float(eos.tait_density(sat.initial_pore_pressure, row_w[M.RHO0], row_w[M.STIFF], row_w[M.GAMMA]))
+    rho_pore = float(density_at_pressure(sat.initial_pore_pressure, 0.0, materials.table[w_id]))
     pore_mass = sat.porosity * water.density * dx ** dim  # the water of one cell's pore space [kg (/m in 2D)]
     pore_masses = pore_mass * pore_mass_factors(pores, dx, dim)
     if len(pores):
-        materials.table[r_id, M.POROSITY] = sat.porosity  # the pore space S_r is measured in (Bishop 1959)
+        materials.table[r_id, POROSITY] = sat.porosity  # the pore space S_r is measured in (Bishop 1959)
         blocks.append(ParticleBlock(points=pores, kind=DYNAMIC, material_id=w_id,
                                     density=np.full(len(pores), rho_pore), mass=pore_masses, phase=PORE_WATER))
     buffer_pts = _jet_points(spec, spec.standoff, spec.standoff + jet["buffer"])
@@ -138,9 +139,7 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
         column = _jet_points(spec, 2.0 * dx, spec.standoff)
         blocks.append(ParticleBlock(points=column, kind=DYNAMIC, material_id=w_id, velocity=velocity))
     released = int(math.ceil(jet["stop"] * v / dx) + 2) * jet["per_layer"]
-    inflow = {"has_inflow": True, "inflow_exit": np.array([0.0, 0.0, spec.standoff]),
-              "inflow_direction": np.array([0.0, 0.0, -1.0]), "inflow_buffer_length": jet["buffer"],
-              "inflow_stop_time": jet["stop"]}
+    inflow = nozzle((0.0, 0.0, spec.standoff), (0.0, 0.0, -1.0), jet["buffer"], [(0.0, jet["stop"], v)])
     repulsion = (v * v if spec.repulsion_strength is None else spec.repulsion_strength,
                  spec.repulsion_range or dx)
     planes = [(0, 0.0)] + ([(1, 0.0)] if dim == 3 else [])
@@ -149,7 +148,8 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
         "jet_velocity_m_s": v, "driving_pressure_pa": (spec.driving_pressure if spec.driving_pressure
                                                        else rho_w * (v / spec.discharge_coefficient) ** 2 / 2),
         "discharge_coefficient": spec.discharge_coefficient, "stagnation_pressure_pa": 0.5 * rho_w * v * v,
-        "water_sound_speed_m_s": water.sound_speed, "jet_stop_time_s": jet["stop"],
+        "water_sound_speed_m_s": water.sound_speed, "water_compressibility": spec.water_compressibility,
+        "jet_stop_time_s": jet["stop"],
         "nozzle_buffer_length_m": jet["buffer"], "rock_width_m": 2 * half, "rock_depth_m": depth,
         "rock_particles": len(rock_pts), "repulsion_strength_m2_s2": repulsion[0],
         "repulsion_range_m": repulsion[1], "rock_failure": rock.failure.model_dump(),

@@ -8,6 +8,7 @@ from typing import Any
 
 from pydantic import TypeAdapter, ValidationError
 
+from engine.spec.base import _tagged
 from engine.spec.models import SCENARIO_MODELS, CustomSpec, ScenarioBase
 
 __all__ = ["ScenarioBase", "CustomSpec", "SCENARIO_MODELS", "parse_spec", "load_spec", "apply_overrides",
@@ -18,7 +19,6 @@ def _union():
     models = tuple(SCENARIO_MODELS.values())
     if len(models) == 1:
         return models[0]
-    from engine.spec.models import _tagged
     return _tagged("custom", "scenario", *models)
 
 

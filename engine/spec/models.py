@@ -5,93 +5,16 @@ plane, so every vector in a 2D spec has two components (x, z); 3D vectors have t
 """
 from __future__ import annotations
 
-from typing import Annotated, Literal, Union
+from typing import Any, ClassVar, Literal
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import ConfigDict, Field, model_validator
+
+from engine.spec.base import Frozen, _tagged
+from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, Material
+from engine.spec.presets import PRESETS, preset
 
 Vector = tuple[float, ...]
-
-
-def _tagged(default: str, field: str, *models: type) -> object:
-    """A discriminated union on `field` whose tag may be omitted (then `default`)."""
-    def pick(value: object) -> str:
-        return value.get(field, default) if isinstance(value, dict) else getattr(value, field, default)
-    return Annotated[Union[tuple(Annotated[m, Tag(m.model_fields[field].default)] for m in models)],
-                     Discriminator(pick)]
-
-
-class Frozen(BaseModel):
-    """Base for every spec model: immutable, unknown fields rejected."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-
-# --------------------------------------------------------------------------------------------- materials
-class FluidMaterial(Frozen):
-    """Weakly compressible water (paper 000 eqs. 7–12) with the Tait EOS (eq. 9)."""
-
-    model: Literal["fluid"] = "fluid"
-    density: float = Field(1000.0, gt=0, description="Reference density rho0 [kg/m^3].")
-    sound_speed: float | None = Field(
-        None, gt=0,
-        description="Sound speed c0 [m/s] setting the Tait stiffness B = rho0 c0^2 / gamma. "
-        "None: 10 x the scenario's reference velocity (weakly compressible rule); 1480 is physical water.")
-    tait_gamma: float = Field(7.0, gt=1, description="Tait exponent gamma [-] (paper 000 eq. 9: 7).")
-    viscosity: float = Field(1.0e-3, ge=0, description="Dynamic viscosity mu [Pa s] (laminar term, "
-                             "paper 004 eq. 32; water 1.0e-3).")
-    av_alpha: float = Field(0.01, ge=0, description="Monaghan artificial viscosity alpha [-] "
-                            "(paper 000 eqs. 16–18: 0.01 for water).")
-    av_beta: float = Field(0.0, ge=0, description="Monaghan artificial viscosity beta [-] (paper 000: 0).")
-
-
-class FailureSpec(Frozen):
-    """Failure criterion of a rock material (paper 000 §3.3; paper 003 §3.1), checked after every step.
-
-    A failed particle keeps its mass, loses its deviatoric stress and its tensile strength (pressure
-    clipped at 0) and is flagged; failure is irreversible.
-    """
-
-    criterion: Literal["none", "critical_strain", "travel_distance", "max_principal_stress"] = Field(
-        "none", description="'critical_strain': accumulated equivalent strain >= threshold [-]; "
-        "'travel_distance': distance from the initial position >= threshold [m]; 'max_principal_stress': "
-        "largest principal total stress (tension positive) >= threshold = tensile strength [Pa]; 'none'.")
-    threshold: float = Field(0.0, ge=0, description="Critical strain [-], critical travel distance [m] or "
-                             "tensile strength [Pa], by criterion; must be > 0 unless criterion is 'none'.")
-
-    @model_validator(mode="after")
-    def _check(self) -> "FailureSpec":
-        if self.criterion != "none" and self.threshold <= 0.0:
-            raise ValueError(f"threshold: must be > 0 for criterion {self.criterion!r}")
-        if self.criterion == "critical_strain" and self.threshold >= 1.0:
-            raise ValueError("threshold: a critical strain >= 1 (100 %) is not a rock failure strain")
-        return self
-
-
-class ElasticMaterial(Frozen):
-    """Linear elastic solid: Hooke EOS (paper 000 eq. 13), Jaumann-rate deviatoric stress (eq. 15)."""
-
-    model: Literal["elastic"] = "elastic"
-    density: float = Field(2000.0, gt=0, description="Reference density rho0 [kg/m^3].")
-    young_modulus: float = Field(7.7e9, gt=0, description="Young's modulus E [Pa].")
-    poisson_ratio: float = Field(0.2, gt=-1.0, lt=0.5, description="Poisson's ratio nu [-], -1 < nu < 0.5.")
-    av_alpha: float = Field(2.5, ge=0, description="Artificial viscosity alpha [-] (paper 000: 2.5 for rock).")
-    av_beta: float = Field(2.5, ge=0, description="Artificial viscosity beta [-] (paper 000: 2.5 for rock).")
-    artificial_stress: float = Field(0.3, ge=0, le=1, description="Monaghan/Gray tensile-instability "
-                                     "correction factor epsilon [-] (0 switches it off).")
-    failure: FailureSpec = Field(default_factory=FailureSpec, description="Failure criterion and threshold.")
-
-    @property
-    def bulk_modulus(self) -> float:
-        """K = E / (3 (1 - 2 nu)) [Pa]."""
-        return self.young_modulus / (3.0 * (1.0 - 2.0 * self.poisson_ratio))
-
-    @property
-    def shear_modulus(self) -> float:
-        """G = E / (2 (1 + nu)) [Pa]."""
-        return self.young_modulus / (2.0 * (1.0 + self.poisson_ratio))
-
-
-Material = _tagged("fluid", "model", FluidMaterial, ElasticMaterial)
+ADVANCED = {"x-advanced": True}  # json_schema_extra of a field that forms show under "advanced"
 
 
 # ---------------------------------------------------------------------------------------------- geometry
@@ -207,17 +130,27 @@ def _default_materials() -> dict[str, Material]:
     return {"water": FluidMaterial()}
 
 
+def _scenario_schema_extra(schema: dict[str, Any], model: type) -> None:
+    schema["x-default-metrics"] = list(model.DEFAULT_METRICS)
+
+
 class ScenarioBase(Frozen):
-    """Fields every scenario shares."""
+    """Fields every scenario shares. DEFAULT_METRICS (dotted paths into metrics.json, tabulated by sweeps
+    unless told otherwise) is published in the JSON Schema as `x-default-metrics`; a field whose schema has
+    `x-advanced` is an advanced setting (forms fold it away)."""
+
+    model_config = ConfigDict(json_schema_extra=_scenario_schema_extra)
+    DEFAULT_METRICS: ClassVar[tuple[str, ...]] = ("run.particles", "run.steps", "run.simulated_time_s",
+                                                  "run.wall_time_s")
 
     title: str = Field("", max_length=200, description="Free text shown in outputs.")
     dimension: Literal[2, 3] = Field(2, description="2 (x–z plane, plane strain for solids) or 3.")
     particle_spacing: float = Field(gt=0, description="Lattice spacing dx [m].")
     end_time: float = Field(gt=0, description="Simulated time to reach [s].")
     output_interval: float = Field(gt=0, description="Simulated time between snapshots [s].")
-    gravity: float = Field(9.81, ge=0, description="Gravitational acceleration along -z [m/s^2].")
-    numerics: Numerics = Field(default_factory=Numerics, description="Numerical settings.")
-    probes: list[Probe] = Field(default_factory=list, description="Points recorded every step.")
+    gravity: float = Field(9.81, ge=0, description="Gravitational acceleration along -z [m/s^2].", json_schema_extra=ADVANCED)
+    numerics: Numerics = Field(default_factory=Numerics, description="Numerical settings.", json_schema_extra=ADVANCED)
+    probes: list[Probe] = Field(default_factory=list, description="Points recorded every step.", json_schema_extra=ADVANCED)
     outflow: bool = Field(False, description="True: a particle leaving the domain is taken out of the "
                           "simulation (kind 3, counted in metrics); False: it stops the run as `escaped`.")
 
@@ -238,8 +171,8 @@ class CustomSpec(ScenarioBase):
                                            description="Materials by name.")
     bodies: list[Body] = Field(min_length=1, description="Regions filled with particles.")
     walls: list[Wall] = Field(default_factory=list, description="Fixed boundary-particle regions.")
-    symmetry_planes: list[SymmetryPlane] = Field(default_factory=list, description="Mirror planes.")
-    domain: Domain | None = Field(None, description="Escape box; None: geometry bounds plus 50 % margin.")
+    symmetry_planes: list[SymmetryPlane] = Field(default_factory=list, description="Mirror planes.", json_schema_extra=ADVANCED)
+    domain: Domain | None = Field(None, description="Escape box; None: geometry bounds plus 50 % margin.", json_schema_extra=ADVANCED)
     absorbing_layers: list[AbsorbingLayer] = Field(default_factory=list,
                                                    description="Non-reflecting (sponge) layers at faces.")
     periodic: list[PeriodicAxis] = Field(default_factory=list, description="Periodic axes; bodies and walls "
@@ -339,6 +272,9 @@ class SaturationSpec(Frozen):
                                          "[Pa] (its density from the Tait EOS); rock starts unstressed.")
 
 
+PHYSICAL_WATER_SOUND_SPEED = 1480.0  # [m/s], water at 20 °C (paper 003 Table 2: C = 1480 m/s)
+
+
 class WaterjetSpec(ScenarioBase):
     """A continuous waterjet from a nozzle onto a rock block (paper 000 §3.4, dry rock).
 
@@ -349,6 +285,9 @@ class WaterjetSpec(ScenarioBase):
     """
 
     scenario: Literal["waterjet"] = "waterjet"
+    DEFAULT_METRICS: ClassVar[tuple[str, ...]] = (
+        "scenario.crater_depth_m", "scenario.entrance_diameter_m", "scenario.crater_volume",
+        "scenario.peak_impact_pressure_pa", "run.wall_time_s")
     particle_spacing: float = Field(1.0e-4, gt=0, description="Lattice spacing dx [m].")
     end_time: float = Field(4.0e-5, gt=0, description="Simulated time to reach [s].")
     output_interval: float = Field(5.0e-6, gt=0, description="Simulated time between snapshots [s].")
@@ -362,13 +301,13 @@ class WaterjetSpec(ScenarioBase):
                                        "driving_pressure must be null.")
     discharge_coefficient: float = Field(
         1.0, gt=0, le=1, description="Velocity (discharge) coefficient Cd [-] of the Bernoulli conversion. "
-        "1.0 gives 244.9 m/s at 30 MPa, which paper 000 rounds to 250 m/s; real nozzles 0.9-0.98.")
+        "1.0 gives 244.9 m/s at 30 MPa, which paper 000 rounds to 250 m/s; real nozzles 0.9-0.98.", json_schema_extra=ADVANCED)
     standoff: float = Field(5.0e-3, gt=0, description="Nozzle exit to rock surface distance [m] (paper 000: 5 mm).")
     jet_duration: float | None = Field(None, gt=0, description="Time the nozzle feeds water [s]; "
-                                       "None: the whole run.")
+                                       "None: the whole run.", json_schema_extra=ADVANCED)
     prefill_column: bool = Field(True, description="Start with the jet column already between the nozzle and "
                                  "2 dx above the rock (saves standoff / v of run time); the nozzle feeds it "
-                                 "continuously either way.")
+                                 "continuously either way.", json_schema_extra=ADVANCED)
     rock_width: float | None = Field(None, gt=0, description="Full width of the rock block across the jet [m] "
                                      "(square in 3D); None: 8 nozzle diameters.")
     rock_depth: float | None = Field(None, gt=0, description="Depth of the rock block below the surface [m]; "
@@ -379,20 +318,25 @@ class WaterjetSpec(ScenarioBase):
                                        "the walls reflect them.")
     rock: str = Field("kimachi_sandstone", description="Name of an elastic material preset (jetsph presets).")
     rock_overrides: dict[str, float | str | dict] = Field(
-        default_factory=dict, description="Fields of the rock preset to override (SI, e.g. young_modulus).")
+        default_factory=dict, description="Fields of the rock preset to override (SI, e.g. young_modulus).", json_schema_extra=ADVANCED)
     failure: FailureSpec | None = Field(None, description="Failure criterion of the rock; None: the preset's.")
+    water_compressibility: Literal["physical", "weakly_compressible"] = Field(
+        "physical", description="'physical': the jet's water has the sound speed of real water, 1480 m/s "
+        "(Tait, gamma = 7: within 1 % of the Mie–Gruneisen water of paper 003 up to 300 MPa), so the "
+        "first-contact water hammer on rock is the real one; 'weakly_compressible': 10 x the jet speed "
+        "(Mach 0.1, the usual WCSPH rule; it overstates the water hammer). water_sound_speed overrides both.", json_schema_extra=ADVANCED)
     water_sound_speed: float | None = Field(
-        None, gt=0, description="Artificial water sound speed c0 [m/s]; None: 10 x jet speed (weakly "
-        "compressible, Mach 0.1, density error ~1 %); physical water is 1480 m/s.")
+        None, gt=0, description="Water sound speed c0 [m/s]; None: set by water_compressibility (1480 m/s "
+        "physical, or 10 x the jet speed).", json_schema_extra=ADVANCED)
     repulsion_strength: float | None = Field(
         None, ge=0, description="D of paper 000 eq. 19 [m^2/s^2], a force per unit mass times length; None: "
         "the jet speed squared, Monaghan's (1994) rule for Lennard-Jones-type boundary forces (D of the order "
-        "of the square of the largest speed); 0 switches the repulsion off.")
+        "of the square of the largest speed); 0 switches the repulsion off.", json_schema_extra=ADVANCED)
     repulsion_range: float | None = Field(
         None, gt=0, description="r0 of paper 000 eq. 19 [m], the 'beginning distance' of two particles; "
-        "None: the initial particle spacing dx (q1 = 4, q2 = 2 fixed).")
+        "None: the initial particle spacing dx (q1 = 4, q2 = 2 fixed).", json_schema_extra=ADVANCED)
     wall_layers: int = Field(3, ge=1, le=6, description="Layers of fixed wall particles under and beside "
-                             "the rock [-] (3 covers the kernel support 2h at h = 1.3 dx).")
+                             "the rock [-] (3 covers the kernel support 2h at h = 1.3 dx).", json_schema_extra=ADVANCED)
     saturation: SaturationSpec = Field(default_factory=SaturationSpec, description="Pore water of the rock "
                                        "(paper 000 §2.3, §3.2): dry, or saturated in the bcc/checkered pattern.")
 
@@ -402,6 +346,13 @@ class WaterjetSpec(ScenarioBase):
         if self.jet_velocity is not None:
             return self.jet_velocity
         return self.discharge_coefficient * (2.0 * self.driving_pressure / 1000.0) ** 0.5
+
+    @property
+    def resolved_water_sound_speed(self) -> float:
+        """Water sound speed c0 [m/s]: given, 1480 (physical) or 10 x the jet speed (weakly compressible)."""
+        if self.water_sound_speed is not None:
+            return self.water_sound_speed
+        return PHYSICAL_WATER_SOUND_SPEED if self.water_compressibility == "physical" else 10.0 * self.resolved_jet_velocity
 
     @property
     def resolved_rock_width(self) -> float:
@@ -439,7 +390,6 @@ class WaterjetSpec(ScenarioBase):
             raise ValueError("output_interval: must not exceed end_time")
         for k, p in enumerate(self.probes):
             self.vector(p.position, f"probes.{k}.position")
-        from engine.spec.presets import PRESETS, preset  # presets import this module
         if self.rock not in PRESETS or not isinstance(PRESETS[self.rock]["material"], ElasticMaterial):
             raise ValueError(f"rock: {self.rock!r} is not an elastic preset; known: "
                              f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
@@ -451,7 +401,6 @@ class WaterjetSpec(ScenarioBase):
 
     def rock_material(self) -> ElasticMaterial:
         """The rock preset with overrides and the failure spec applied."""
-        from engine.spec.presets import preset
         extra = {"failure": self.failure.model_dump()} if self.failure is not None else {}
         return preset(self.rock, **{**self.rock_overrides, **extra})
 

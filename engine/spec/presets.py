@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from engine.spec.models import ElasticMaterial, FailureSpec, FluidMaterial
+from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, MieGruneisenWater
 
 PRESETS: dict[str, dict[str, Any]] = {
     "water": {
@@ -11,7 +11,22 @@ PRESETS: dict[str, dict[str, Any]] = {
         "description": "Water at 20 °C, weakly compressible Tait EOS (paper 000 eq. 9, gamma = 7).",
         "sources": {"density": "common value", "viscosity": "common value (1.0e-3 Pa s at 20 °C)",
                     "av_alpha": "paper 000 §2.4", "av_beta": "paper 000 §2.4",
-                    "tait_gamma": "paper 000 eq. 9; paper 004"},
+                    "tait_gamma": "paper 000 eq. 9; paper 004",
+                    "cavitation_pressure": "vapour pressure at 20 °C (2.3 kPa) less 1 atm, rounded"},
+    },
+    "water_mie_gruneisen": {
+        "material": MieGruneisenWater(),
+        "description": "Water with the Mie–Gruneisen EOS of paper 003 (eq. 5, Table 2) for shocks: C = 1480 m/s, "
+                       "S1 = 2.56, S2 = -1.986, S3 = 0.2268 (Table 2 prints 0.2286, a misprint), gamma0 = 0.49, "
+                       "a = 1.397; internal energy from the pressure and viscous work.",
+        "sources": {"density": "paper 003 Table 2", "sound_speed": "paper 003 Table 2",
+                    "s1": "paper 003 Table 2", "s2": "paper 003 Table 2",
+                    "s3": "CORRECTED: paper 003 Table 2 prints 0.2286; 0.2268 in the widely used LS-DYNA water "
+                          "set (shared/README.md, flag X/L in shared/data/material_parameters.csv)",
+                    "gruneisen_gamma": "paper 003 Table 2 (0.4934 in the LS-DYNA set)",
+                    "volume_correction": "paper 003 Table 2 (1.3937 in the LS-DYNA set)",
+                    "viscosity": "common value (1.0e-3 Pa s at 20 °C)",
+                    "cavitation_pressure": "vapour pressure at 20 °C (2.3 kPa) less 1 atm, rounded"},
     },
     "kimachi_sandstone": {
         "material": ElasticMaterial(density=2000.0, young_modulus=7.7e9, poisson_ratio=0.2, av_alpha=2.5,

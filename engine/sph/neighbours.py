@@ -17,6 +17,7 @@ from engine._jit import inline, parallel_kernel, prange, serial
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, OUTFLOW, POS
 
 CELLS_PER_SUPPORT = 2  # cell side = support radius / 2 = h
+BLOCK = 64  # particles per parallel work item of the neighbour loops (their scratch arrays are per block)
 
 
 class CellGrid(NamedTuple):

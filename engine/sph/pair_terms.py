@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from engine._jit import inline
-from engine.particles import materials as M
+from engine.materials.table import ALPHA, BETA, SOUND
 
 
 @inline
@@ -14,9 +14,9 @@ def artificial_viscosity(vr, r2, h, row_i, row_j, rho_i, rho_j):
     if vr >= 0.0:
         return 0.0
     lam = h * vr / (r2 + 0.01 * h * h)
-    alpha = 0.5 * (row_i[M.ALPHA] + row_j[M.ALPHA])
-    beta = 0.5 * (row_i[M.BETA] + row_j[M.BETA])
-    c_bar = 0.5 * (row_i[M.SOUND] + row_j[M.SOUND])
+    alpha = 0.5 * (row_i[ALPHA] + row_j[ALPHA])
+    beta = 0.5 * (row_i[BETA] + row_j[BETA])
+    c_bar = 0.5 * (row_i[SOUND] + row_j[SOUND])
     return (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
 
 

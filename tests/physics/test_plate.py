@@ -22,7 +22,8 @@ import pytest
 from engine.integrate.simulation import Simulation
 from engine.particles.particle_set import field_view, set_field
 from engine.scenarios import build
-from engine.spec.models import BoxBody, CustomSpec, ElasticMaterial
+from engine.spec.materials import ElasticMaterial
+from engine.spec.models import BoxBody, CustomSpec
 
 L, H = 0.2, 0.02  # [m]
 E, NU, RHO = 2.0e6, 0.3975, 1000.0

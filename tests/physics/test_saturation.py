@@ -20,7 +20,8 @@ from engine.integrate.simulation import Simulation
 from engine.particles.fields import DYNAMIC, PORE_WATER
 from engine.runner import run_scenario
 from engine.scenarios.waterjet import build_waterjet, pore_points
-from engine.spec.models import FailureSpec, SaturationSpec, WaterjetSpec
+from engine.spec.materials import FailureSpec
+from engine.spec.models import SaturationSpec, WaterjetSpec
 from engine.sph.kernels import kernel_dwdr, kernel_value
 
 SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
@@ -238,9 +239,9 @@ def test_failure_sees_effective_stress():
     particles: s_xz = 3 MPa under 1 MPa pressure (total max principal 2 MPa < 3 MPa strength). Particle 1 has
     1.5 MPa pore pressure in full pores (S_r = 1, Terzaghi) -> 3.5 MPa >= 3 MPa: it fails. Particle 2 has the
     same pore pressure in half-full pores (S_r = 0.5) -> 2.75 MPa: intact. Exact comparisons."""
-    from engine.particles.materials import build_material_table
+    from engine.materials.build import build_material_table
+    from engine.materials.update import update_material_state_pointwise
     from engine.particles.particle_set import allocate, field_view, set_field
-    from engine.physics.failure import apply_failure_pointwise
     from engine.spec.presets import preset
     rock = preset("kimachi_sandstone", failure={"criterion": "max_principal_stress", "threshold": 3.0e6})
     table = build_material_table({"rock": rock}, 1.0).table
@@ -252,7 +253,7 @@ def test_failure_sees_effective_stress():
     set_field(real, ints, "pressure", np.full(3, 1.0e6))
     set_field(real, ints, "pore_pressure", np.array([0.0, 1.5e6, 1.5e6]))
     set_field(real, ints, "saturation_degree", np.array([0.0, 1.0, 0.5]))
-    apply_failure_pointwise(real, ints, 3, table, 0.0)
+    update_material_state_pointwise(real, ints, 3, table, 0.0, 0.0)
     assert list(field_view(real, ints, "failed", 3)) == [0, 1, 0]
     seff = field_view(real, ints, "effective_principal_stress", 3)
     assert seff == pytest.approx([2.0e6, 3.5e6, 2.75e6], rel=1e-9)

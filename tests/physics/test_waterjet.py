@@ -12,7 +12,8 @@ from __future__ import annotations
 import pytest
 
 from engine.runner import run_scenario
-from engine.spec.models import FailureSpec, WaterjetSpec
+from engine.spec.materials import FailureSpec
+from engine.spec.models import WaterjetSpec
 
 SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
              rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5)

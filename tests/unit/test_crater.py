@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.analysis.crater import crater_geometry, removed_mask, stress_invariants
+from engine.analysis.crater import crater_geometry, removed_mask
 
 
 def _lattice(nx=6, nz=5):
@@ -51,13 +51,6 @@ def test_equivalent_entrance_counts_area_not_the_farthest_cell():
     assert h["entrance_diameter_m"] == pytest.approx(61.0, abs=0.2)
     assert int(disc.sum()) == 316
     assert h["entrance_equivalent_diameter_m"] == pytest.approx(g["entrance_equivalent_diameter_m"], rel=2e-3)
-
-
-def test_stress_invariants():
-    sdev = np.array([[0, 0, 0, 0, 2.0e6, 0]])  # pure shear s_xz = 2 MPa under p = 1 MPa
-    vm, s1 = stress_invariants(np.array([1.0e6]), sdev)
-    assert vm[0] == pytest.approx(np.sqrt(3.0) * 2.0e6)
-    assert s1[0] == pytest.approx(1.0e6)  # principal values -1 +/- 2 MPa
 
 
 def test_rock_that_left_through_the_outflow_still_counts_as_removed():

@@ -10,11 +10,13 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
+from engine.materials.build import build_material_table
+from engine.materials.failure import CRITERIA
+from engine.materials.table import FAILURE, FAILURE_THRESHOLD
+from engine.materials.update import update_material_state_pointwise
 from engine.particles.fields import DYNAMIC, WALL
-from engine.particles.materials import FAILURE, FAILURE_THRESHOLD, build_material_table
 from engine.particles.particle_set import allocate, field_view, set_field
-from engine.physics.failure import CRITERIA, apply_failure_pointwise
-from engine.spec.models import FailureSpec
+from engine.spec.materials import FailureSpec
 from engine.spec.presets import preset
 
 
@@ -30,6 +32,11 @@ def _particles(n: int = 2):
     return real, ints
 
 
+def _update(real, ints, n, table, time):
+    """The constitutive update step at `time` (the elastic law has no return map: failure only)."""
+    return update_material_state_pointwise(real, ints, n, table, time, 1.0e-9)
+
+
 def _failed(real, ints, n=2):
     return field_view(real, ints, "failed", n)
 
@@ -43,14 +50,14 @@ def test_material_row_carries_the_criterion():
 def test_critical_strain():
     real, ints = _particles()
     set_field(real, ints, "strain", np.array([0.0039, 0.0041]))
-    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 1.5e-6) == 1
+    assert _update(real, ints, 2, _table("critical_strain", 0.004), 1.5e-6) == 1
     assert list(_failed(real, ints)) == [0, 1]
     assert field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
     assert field_view(real, ints, "failure_time", 2)[0] == -1.0
     assert np.all(field_view(real, ints, "deviatoric_stress", 2)[1] == 0.0)
     assert np.all(field_view(real, ints, "deviatoric_stress", 2)[0] == 1.0e6)
     set_field(real, ints, "strain", np.array([0.0, 0.0]))  # irreversible: no healing, time kept
-    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 9.0) == 0
+    assert _update(real, ints, 2, _table("critical_strain", 0.004), 9.0) == 0
     assert list(_failed(real, ints)) == [0, 1] and field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
 
 
@@ -59,7 +66,7 @@ def test_travel_distance():
     set_field(real, ints, "initial_position", np.zeros((2, 3)))
     set_field(real, ints, "position", np.array([[0.6e-4, 0.0, -0.7e-4], [0.6e-4, 0.0, -0.9e-4]]))
     # distances 0.922e-4 and 1.082e-4 m against 1e-4 m
-    apply_failure_pointwise(real, ints, 2, _table("travel_distance", 1.0e-4), 0.0)
+    _update(real, ints, 2, _table("travel_distance", 1.0e-4), 0.0)
     assert list(_failed(real, ints)) == [0, 1]
 
 
@@ -72,7 +79,7 @@ def test_max_principal_stress_is_tension_positive():
     sdev[:, 4] = 3.0e6
     set_field(real, ints, "deviatoric_stress", sdev)
     set_field(real, ints, "pressure", np.array([0.5e6, -0.5e6]))
-    apply_failure_pointwise(real, ints, 2, _table("max_principal_stress", 3.0e6), 0.0)
+    _update(real, ints, 2, _table("max_principal_stress", 3.0e6), 0.0)
     assert list(_failed(real, ints)) == [0, 1]
 
 
@@ -80,16 +87,16 @@ def test_compression_never_fails_by_tension():
     real, ints = _particles(1)
     set_field(real, ints, "deviatoric_stress", np.zeros((1, 6)))
     set_field(real, ints, "pressure", np.array([500.0e6]))  # 500 MPa compression
-    apply_failure_pointwise(real, ints, 1, _table("max_principal_stress", 3.0e6), 0.0)
+    _update(real, ints, 1, _table("max_principal_stress", 3.0e6), 0.0)
     assert _failed(real, ints, 1)[0] == 0
 
 
 def test_none_and_walls_never_fail():
     real, ints = _particles()
     set_field(real, ints, "strain", np.array([10.0, 10.0]))
-    assert apply_failure_pointwise(real, ints, 2, _table("none", 0.0), 0.0) == 0
+    assert _update(real, ints, 2, _table("none", 0.0), 0.0) == 0
     set_field(real, ints, "kind", np.array([WALL, WALL]))
-    assert apply_failure_pointwise(real, ints, 2, _table("critical_strain", 0.004), 0.0) == 0
+    assert _update(real, ints, 2, _table("critical_strain", 0.004), 0.0) == 0
 
 
 def test_failure_spec_validation():

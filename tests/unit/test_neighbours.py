@@ -3,10 +3,10 @@ import numpy as np
 import pytest
 
 from engine import errors
+from engine._jit import serial
 from engine.particles.fields import POS
 from engine.particles.particle_set import allocate
 from engine.sph.neighbours import make_grid, neighbour_rows, sort_by_cell
-from engine._jit import serial
 
 
 @serial

@@ -1,7 +1,5 @@
-"""Elastic solid laws, pointwise: Jaumann deviatoric stress rate and the tensile-instability stress.
-
-Symmetric tensors are stored as 6 components in the order xx, yy, zz, xy, xz, yz.
-"""
+"""Linear elastic solid: Hooke EOS (paper 000 eq. 13), Jaumann-rate deviatoric stress (eq. 15) and the
+Monaghan/Gray tensile-instability stress."""
 from __future__ import annotations
 
 import math
@@ -9,19 +7,38 @@ import math
 import numpy as np
 
 from engine._jit import inline
+from engine.materials import failure
+from engine.materials.table import (
+    ART_STRESS,
+    FAILURE,
+    FAILURE_THRESHOLD,
+    IS_SOLID,
+    LAW,
+    MIN_PRESSURE,
+    RHO0,
+    SHEAR,
+    SOUND,
+)
+from engine.materials.tensor import VOIGT_A, VOIGT_B, symmetric_eigen
+from engine.spec.materials import ElasticMaterial
 
-# index pairs (a, b) of the 6 stored components
-VOIGT_A = (0, 1, 2, 0, 0, 1)
-VOIGT_B = (0, 1, 2, 1, 2, 2)
+MODEL = 1
+SPEC = ElasticMaterial
+BULK = LAW  # bulk modulus K [Pa]
+
+
+def parameters(spec: ElasticMaterial, reference_velocity: float) -> dict[int, float]:
+    """Law columns: moduli, P-wave speed, artificial stress and the failure criterion."""
+    k, g = spec.bulk_modulus, spec.shear_modulus
+    return {SOUND: math.sqrt((k + 4.0 * g / 3.0) / spec.density), BULK: k, SHEAR: g, IS_SOLID: 1.0,
+            ART_STRESS: spec.artificial_stress, FAILURE: failure.CRITERIA[spec.failure.criterion],
+            FAILURE_THRESHOLD: spec.failure.threshold, MIN_PRESSURE: -math.inf}
 
 
 @inline
-def full_tensor(v6, out):
-    """Expand 6 stored components into a 3x3 array."""
-    out[0, 0], out[1, 1], out[2, 2] = v6[0], v6[1], v6[2]
-    out[0, 1] = out[1, 0] = v6[3]
-    out[0, 2] = out[2, 0] = v6[4]
-    out[1, 2] = out[2, 1] = v6[5]
+def state(rho, row):
+    """Pressure P = K (rho/rho0 - 1) [Pa] and the P-wave speed sqrt((K + 4G/3) / rho0) [m/s]."""
+    return row[BULK] * (rho / row[RHO0] - 1.0), row[SOUND]
 
 
 @inline
@@ -45,38 +62,6 @@ def jaumann_rate(s, grad_v, shear_modulus, out):
             rate += s[a, c] * 0.5 * (grad_v[b, c] - grad_v[c, b]) + s[c, b] * 0.5 * (grad_v[a, c] - grad_v[c, a])
         out[k] = rate
     return math.sqrt(2.0 / 3.0 * norm2)
-
-
-@inline
-def symmetric_eigen(a, values, vectors):
-    """Eigenvalues and column eigenvectors of a symmetric 3x3 matrix by cyclic Jacobi rotations."""
-    m = a.copy()
-    for i in range(3):
-        for j in range(3):
-            vectors[i, j] = 1.0 if i == j else 0.0
-    for _sweep in range(12):
-        off = m[0, 1] ** 2 + m[0, 2] ** 2 + m[1, 2] ** 2
-        if off <= 1e-30 * (m[0, 0] ** 2 + m[1, 1] ** 2 + m[2, 2] ** 2) or off == 0.0:
-            break
-        for p in range(2):
-            for q in range(p + 1, 3):
-                if m[p, q] == 0.0:
-                    continue
-                theta = (m[q, q] - m[p, p]) / (2.0 * m[p, q])
-                t = (1.0 if theta >= 0 else -1.0) / (abs(theta) + math.sqrt(theta * theta + 1.0))
-                c = 1.0 / math.sqrt(t * t + 1.0)
-                s = t * c
-                for k in range(3):
-                    mkp, mkq = m[k, p], m[k, q]
-                    m[k, p], m[k, q] = c * mkp - s * mkq, s * mkp + c * mkq
-                for k in range(3):
-                    mpk, mqk = m[p, k], m[q, k]
-                    m[p, k], m[q, k] = c * mpk - s * mqk, s * mpk + c * mqk
-                for k in range(3):
-                    vkp, vkq = vectors[k, p], vectors[k, q]
-                    vectors[k, p], vectors[k, q] = c * vkp - s * vkq, s * vkp + c * vkq
-    for i in range(3):
-        values[i] = m[i, i]
 
 
 @inline

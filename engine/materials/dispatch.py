@@ -1,0 +1,60 @@
+"""The only switch on the material model id: every law's pointwise functions are reached through here.
+
+Adding a law: its module (MODEL id, SPEC class, `parameters`, `state`), one entry in LAWS and one branch in
+`pressure_and_sound_speed` (and in `return_map` for a law with plastic flow or damage).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine._jit import inline, parallel_kernel, prange
+from engine.materials import elastic, mie_gruneisen, tait
+from engine.materials.table import MIN_PRESSURE, MODEL, RHO0
+
+LAWS = (tait, elastic, mie_gruneisen)  # index = MODEL id
+assert all(law.MODEL == k for k, law in enumerate(LAWS))
+
+
+@inline
+def pressure_and_sound_speed(rho, energy, row):
+    """Pressure [Pa] (not below the material's floor) and sound speed [m/s] at density rho [kg/m^3] and
+    specific internal energy [J/kg]."""
+    model = row[MODEL]
+    if model == tait.MODEL:
+        p, c = tait.state(rho, row)
+    elif model == mie_gruneisen.MODEL:
+        p, c = mie_gruneisen.state(rho, energy, row)
+    else:
+        p, c = elastic.state(rho, row)
+    return max(p, row[MIN_PRESSURE]), c
+
+
+@inline
+def density_at_pressure(p, energy, row):
+    """The density [kg/m^3] at which the law gives pressure p [Pa]: Newton on dP/drho = c^2 from rho0, each
+    step at most 10 % of rho so a stiffening law is not overshot past its physical branch (exact in one
+    step for Hooke; a few steps for Tait and Mie–Gruneisen below 1 GPa)."""
+    rho = row[RHO0]
+    for _ in range(100):
+        q, c = pressure_and_sound_speed(rho, energy, row)
+        step = min(max((q - p) / (c * c), -0.1 * rho), 0.1 * rho)
+        rho -= step
+        if abs(step) <= 1e-14 * rho:
+            break
+    return rho
+
+
+@parallel_kernel
+def densities_at_pressures(pressures, row):
+    """density_at_pressure for an array of pressures [Pa] at zero internal energy."""
+    out = np.empty(pressures.size)
+    for k in prange(pressures.size):
+        out[k] = density_at_pressure(pressures[k], 0.0, row)
+    return out
+
+
+@inline
+def return_map(real, i, row, dt):
+    """Bring a law's trial stress back to its yield surface and advance its state variables. The laws of
+    today (water, linear elastic) have no plastic flow: nothing to do."""
+    return

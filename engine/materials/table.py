@@ -1,0 +1,45 @@
+"""The material table: one float64 row per material id; jitted loops read `table[material_id, COLUMN]`.
+
+Columns shared by every law come first; each law owns the parameter block LAW .. LAW + LAW_WIDTH - 1 and
+names its own columns in its module (engine.materials.tait, .mie_gruneisen, .elastic). Rows are built from
+the spec classes by engine.materials.build.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+MODEL = 0  # law id (engine.materials.dispatch.LAWS)
+RHO0 = 1  # reference density [kg/m^3]
+SOUND = 2  # reference sound speed c0 [m/s]: artificial viscosity, delta-SPH, absorbing layers
+SHEAR = 3  # shear modulus G [Pa] (0 for fluids)
+VISC = 4  # dynamic viscosity mu [Pa s]
+ALPHA = 5  # artificial viscosity alpha [-]
+BETA = 6  # artificial viscosity beta [-]
+ART_STRESS = 7  # Monaghan/Gray artificial stress epsilon [-]
+IS_SOLID = 8  # 1 for solids (deviatoric stress integrated), 0 for fluids
+FAILURE = 9  # engine.materials.failure criterion code
+FAILURE_THRESHOLD = 10  # critical strain [-], travel distance [m] or tensile strength [Pa]
+POROSITY = 11  # pore volume fraction n of a saturated solid [-] (0: dry), set by the scenario that adds pore water
+MIN_PRESSURE = 12  # pressure floor [Pa]: a fluid's cavitation pressure; -inf for solids (tension carried)
+LAW = 13  # first column of the law's own parameter block
+LAW_WIDTH = 8
+N_COLUMNS = LAW + LAW_WIDTH
+
+
+@dataclass(frozen=True)
+class MaterialTable:
+    """Material names in id order and their parameter rows."""
+
+    names: tuple[str, ...]
+    table: np.ndarray  # (n_materials, N_COLUMNS) float64
+
+    def id_of(self, name: str) -> int:
+        """Material id of a name."""
+        return self.names.index(name)
+
+    @property
+    def max_sound_speed(self) -> float:
+        """Largest reference sound speed [m/s]."""
+        return float(self.table[:, SOUND].max())

@@ -1,0 +1,29 @@
+"""The constitutive update step of the time loop (after the rates, before the next dt): each solid's law
+returns its trial stress to its yield surface (dispatch.return_map), then the failure criteria are checked.
+One fused pass over the particles."""
+from __future__ import annotations
+
+from engine._jit import parallel_kernel, prange
+from engine.materials import dispatch, failure
+from engine.materials.table import FAILURE, FAILURE_THRESHOLD, IS_SOLID
+from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, SEFF
+
+
+@parallel_kernel
+def update_material_state_pointwise(real, ints, n, table, time, dt):
+    """Return map and failure of every dynamic, non-ghost solid; returns how many failed in this call."""
+    newly = 0
+    for i in prange(n):
+        if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+            continue
+        row = table[ints[MAT, i]]
+        if row[IS_SOLID] == 0.0:
+            continue
+        dispatch.return_map(real, i, row, dt)
+        if failure.is_failed(ints, i):
+            continue
+        real[SEFF, i] = failure.effective_principal_stress(real, i)
+        if failure.reached(int(row[FAILURE]), row[FAILURE_THRESHOLD], real, i):
+            failure.fail(real, ints, i, time)
+            newly += 1
+    return newly

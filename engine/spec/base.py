@@ -1,0 +1,20 @@
+"""Shared pieces of the spec models: the frozen base class and tagged unions (numba-free)."""
+from __future__ import annotations
+
+from typing import Annotated, Union
+
+from pydantic import BaseModel, ConfigDict, Discriminator, Tag
+
+
+def _tagged(default: str, field: str, *models: type) -> object:
+    """A discriminated union on `field` whose tag may be omitted (then `default`)."""
+    def pick(value: object) -> str:
+        return value.get(field, default) if isinstance(value, dict) else getattr(value, field, default)
+    return Annotated[Union[tuple(Annotated[m, Tag(m.model_fields[field].default)] for m in models)],
+                     Discriminator(pick)]
+
+
+class Frozen(BaseModel):
+    """Base for every spec model: immutable, unknown fields rejected."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")

@@ -1,0 +1,224 @@
+"""Pair interactions, one inline function per pair class, picked by `pair_class`.
+
+The class of a pair (i, j), i a dynamic particle, comes from the pair-class matrix built with the material
+table (fluid or solid on each side) and from two particle attributes: a wall neighbour (kind WALL) and pore
+water (phase PORE_WATER) against rock. Each function returns its pair's share of i's rates,
+(a_x, a_y, a_z, continuity, density diffusion, energy, XSPH_x, XSPH_y, XSPH_z), and adds the velocity
+gradient of solids to `grad_v` and the pore-water and rock kernel sums to `sums` (see engine.sph.rates).
+
+Shared by every class: momentum paper 000 eq. 12 with the total stress sigma = -P I + s (eq. 14) and
+Monaghan artificial viscosity (eqs. 16-18), whose isotropic part `iso` also sets the energy rate
+0.5 m_j iso v_ij . grad W (pressure and viscous work); continuity eq. 11, sum m_j v_ij . grad W, the form
+that pairs with the sigma / rho^2 momentum so that the pressure work equals the change of EOS energy.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine._jit import inline
+from engine.materials import failure
+from engine.materials.table import IS_SOLID, RHO0, SOUND, VISC
+from engine.particles.fields import (
+    FREE_SLIP,
+    MASS,
+    MAT,
+    PHASE,
+    PORE_WATER,
+    PRES,
+    RHO,
+    SDEV,
+    VBC,
+    VEL,
+    WALLCOND,
+)
+from engine.sph.kernels import kernel_value
+from engine.sph.pair_terms import (
+    artificial_viscosity,
+    density_diffusion,
+    fracture_repulsion,
+    laminar_viscosity,
+)
+
+FLUID_FLUID = 0
+FLUID_SOLID = 1  # i fluid, j solid
+SOLID_FLUID = 2  # i solid, j fluid
+SOLID_SOLID = 3
+WALL_PAIR = 4  # j a wall particle
+PORE_WATER_PAIR = 5  # pore water against rock (either way round)
+# sums[] slots
+PORE_W, PORE_PW, SOLID_W = 0, 1, 2
+
+
+def pair_class_matrix(table: np.ndarray) -> np.ndarray:
+    """(n_materials, n_materials) int64 class of a pair of materials (fluid/solid on each side)."""
+    solid = table[:, IS_SOLID] > 0.0
+    return np.where(solid[:, None], np.where(solid[None, :], SOLID_SOLID, SOLID_FLUID),
+                    np.where(solid[None, :], FLUID_SOLID, FLUID_FLUID)).astype(np.int64)
+
+
+@inline
+def pair_class(classes, ints, i, j, wall_j):
+    """The class of pair (i, j)."""
+    if wall_j:
+        return WALL_PAIR
+    cls = classes[ints[MAT, i], ints[MAT, j]]
+    if (cls == SOLID_FLUID and ints[PHASE, j] == PORE_WATER) or (cls == FLUID_SOLID and ints[PHASE, i] == PORE_WATER):
+        return PORE_WATER_PAIR
+    return cls
+
+
+@inline
+def _force(m_j, iso, dev_xx, dev_yy, dev_zz, dev_xy, dev_xz, dev_yz, gx, gy, gz):
+    """m_j (-iso I + dev) . grad W: the momentum of eq. 12 for a stress factor split into its parts."""
+    cxx, cyy, czz = dev_xx - iso, dev_yy - iso, dev_zz - iso
+    return (m_j * (cxx * gx + dev_xy * gy + dev_xz * gz), m_j * (dev_xy * gx + cyy * gy + dev_yz * gz),
+            m_j * (dev_xz * gx + dev_yz * gy + czz * gz))
+
+
+@inline
+def _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz):
+    """grad_v[a, b] += V_j (v_j - v_i)_a dW/dx_b (v_ij = v_i - v_j given)."""
+    grad_v[0, 0] -= vol_j * vx * gx
+    grad_v[0, 1] -= vol_j * vx * gy
+    grad_v[0, 2] -= vol_j * vx * gz
+    grad_v[1, 0] -= vol_j * vy * gx
+    grad_v[1, 1] -= vol_j * vy * gy
+    grad_v[1, 2] -= vol_j * vy * gz
+    grad_v[2, 0] -= vol_j * vz * gx
+    grad_v[2, 1] -= vol_j * vz * gy
+    grad_v[2, 2] -= vol_j * vz * gz
+
+
+@inline
+def fluid_fluid(real, ints, i, j, row_i, row_j, prm, r, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i):
+    """Water on water: eq. 12 pressure and viscosity, Morris et al. (1997) laminar viscosity (paper 004
+    eq. 32); within one fluid, delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic
+    correction of Fourtakas et al. 2019) and XSPH."""
+    h = prm.h
+    rho_j, m_j = real[RHO, j], real[MASS, j]
+    vol_j = m_j / rho_j
+    vdotg = vx * gx + vy * gy + vz * gz
+    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
+           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j))
+    ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
+    if row_i[VISC] > 0.0:
+        visc = laminar_viscosity(f, r2, h, m_j, row_i[VISC], row_j[VISC], rho_i, rho_j)
+        ax += visc * vx
+        ay += visc * vy
+        az += visc * vz
+    drho = sx = sy = sz = 0.0
+    if ints[MAT, j] == ints[MAT, i]:
+        if prm.density_diffusion > 0.0:
+            drho = density_diffusion(prm.density_diffusion, h, row_i[SOUND], row_i[RHO0], prm.gravity, dz, rho_i,
+                                     rho_j, f, r2, vol_j)
+        if prm.xsph_epsilon > 0.0:
+            w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
+            sx, sy, sz = -w * vx, -w * vy, -w * vz
+    return ax, ay, az, m_j * vdotg, drho, 0.5 * m_j * iso * vdotg, sx, sy, sz
+
+
+@inline
+def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i, grad_v):
+    """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
+    law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
+    extrapolated velocity; for a solid, its own deviatoric stress and the wall in its velocity gradient."""
+    h = prm.h
+    rho_j, m_j = real[RHO, j], real[MASS, j]
+    vdotg = vx * gx + vy * gy + vz * gz
+    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
+           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_i, rho_i, rho_j))
+    if solid_i:
+        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
+        _add_velocity_gradient(grad_v, m_j / rho_j, vx, vy, vz, gx, gy, gz)
+    else:
+        ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
+        if row_i[VISC] > 0.0 and ints[WALLCOND, j] != FREE_SLIP:
+            visc = laminar_viscosity(f, r2, h, m_j, row_i[VISC], row_i[VISC], rho_i, rho_j)
+            ax += visc * (real[VEL, i] - real[VBC, j])
+            ay += visc * (real[VEL + 1, i] - real[VBC + 1, j])
+            az += visc * (real[VEL + 2, i] - real[VBC + 2, j])
+    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+
+
+@inline
+def _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, k):
+    """Component k of s_i / rho_i^2 + s_j / rho_j^2 + f^4 (R_i + R_j) (Gray et al. 2001 artificial stress)."""
+    return s_i[k] + inv_j * real[SDEV + k, j] + fn * (art_stress[k, i] + art_stress[k, j])
+
+
+@inline
+def solid_solid(real, ints, i, j, row_i, row_j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i,
+                art_stress, grad_v, sums, porous_i):
+    """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
+    velocity gradient of the Jaumann rate (eq. 15), the fracture repulsion of eq. 19 between a failed and
+    an intact particle, and the rock volume of Bishop's S_r."""
+    h = prm.h
+    rho_j, m_j = real[RHO, j], real[MASS, j]
+    vol_j = m_j / rho_j
+    vdotg = vx * gx + vy * gy + vz * gz
+    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
+           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j))
+    inv_j = 1.0 / (rho_j * rho_j)
+    fn = (kernel_value(r / h, prm.kernel, prm.sigma) / prm.w_spacing) ** 4 if prm.w_spacing > 0.0 else 0.0
+    ax, ay, az = _force(m_j, iso, _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 0),
+                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 1),
+                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 2),
+                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 3),
+                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 4),
+                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 5), gx, gy, gz)
+    _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz)
+    if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failure.is_failed(ints, i) != failure.is_failed(ints, j):
+        push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)
+        ax += push * dx
+        ay += push * dy
+        az += push * dz
+    if porous_i:
+        sums[SOLID_W] += kernel_value(r / h, prm.kernel, prm.sigma) * vol_j
+    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+
+
+@inline
+def fluid_solid(real, i, j, row_i, row_j, solid_i, prm, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i):
+    """Jet water against rock (either way round): eq. 12 with the solid side's deviatoric stress."""
+    rho_j, m_j = real[RHO, j], real[MASS, j]
+    vdotg = vx * gx + vy * gy + vz * gz
+    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
+           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, prm.h, row_i, row_j, rho_i, rho_j))
+    if solid_i:
+        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
+    else:
+        inv_j = 1.0 / (rho_j * rho_j)
+        ax, ay, az = _force(m_j, iso, inv_j * real[SDEV, j], inv_j * real[SDEV + 1, j], inv_j * real[SDEV + 2, j],
+                            inv_j * real[SDEV + 3, j], inv_j * real[SDEV + 4, j], inv_j * real[SDEV + 5, j],
+                            gx, gy, gz)
+    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+
+
+@inline
+def pore_water(real, i, j, row_i, row_j, solid_i, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i,
+               sums):
+    """Pore water against rock, paper 000 eq. 16: the pore-water pressure acts on rock particle i as
+    -sum_a m_a p_a / (rho_i rho_a) grad W_ia. That IS the water half of the eq. 12 pair term with
+    p_a / rho_a^2 replaced by p_a / (rho_i rho_a), so eq. 16 REPLACES it (no double counting); the rock half
+    becomes its mirror p_i / (rho_i rho_a) so the pair force stays antisymmetric (momentum conserved; the
+    Colagrossi & Landrini 2003 form for unequal densities), and the pore water sees the same pair factor.
+    Its continuity partner is Colagrossi & Landrini's rho_i sum V_j v_ij . grad W: eq. 11's m_j form would
+    count a rock neighbour's mass 2000/1000 times over in the pore water's density, whose eq. 11 update
+    (linear, not multiplicative) then reaches zero when fractured rock opens. A rock particle also gathers
+    its pore pressure (Shepard mean) and pore-water volume (Bishop's S_r) here."""
+    rho_j, m_j = real[RHO, j], real[MASS, j]
+    vol_j = m_j / rho_j
+    vdotg = vx * gx + vy * gy + vz * gz
+    iso = ((p_i + real[PRES, j]) / (rho_i * rho_j)
+           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, prm.h, row_i, row_j, rho_i, rho_j))
+    if solid_i:
+        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
+        w_ij = kernel_value(r / prm.h, prm.kernel, prm.sigma) * vol_j
+        sums[PORE_W] += w_ij
+        sums[PORE_PW] += w_ij * real[PRES, j]
+    else:
+        inv_j = 1.0 / (rho_j * rho_j)
+        ax, ay, az = _force(m_j, iso, inv_j * real[SDEV, j], inv_j * real[SDEV + 1, j], inv_j * real[SDEV + 2, j],
+                            inv_j * real[SDEV + 3, j], inv_j * real[SDEV + 4, j], inv_j * real[SDEV + 5, j],
+                            gx, gy, gz)
+    return ax, ay, az, rho_i * vol_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
