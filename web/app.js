@@ -80,9 +80,19 @@ function showBanner(text, kind = "error") {
   b.textContent = text; b.className = kind; b.hidden = !text;
 }
 
-function unitOf(description) {
-  const m = (description || "").match(/\[([^\]]+)\]/);
-  return m ? m[1] : "";
+/* A label from a field name: sentence case, acronyms kept (numerics.cfl -> "CFL", min_dt -> "Min dt"). */
+const ACRONYMS = { cfl: "CFL", xsph: "XSPH", sph: "SPH", dt: "dt", "2d": "2D", "3d": "3D" };
+function fieldLabel(name) {
+  const words = name.split("_").map((w) => ACRONYMS[w] || w);
+  return words.join(" ").replace(/^[a-z]/, (c) => c.toUpperCase());
+}
+
+/* A schema description as help for the form: first line, no Python or CLI wording (None, True/False,
+   backticks, "(jetsph presets)"). */
+function plainHelp(text) {
+  return (text || "").split("\n")[0].replace(/`([^`]+)`/g, "$1").replace(/\s*\(jetsph [^)]*\)/g, "")
+    .replace(/\bmust be null\b/g, "must be blank").replace(/\bNone\b/g, "blank")
+    .replace(/\bTrue:/g, "On:").replace(/\bFalse:/g, "off:");
 }
 
 function fmtNum(v) {
@@ -95,7 +105,7 @@ function fmtNum(v) {
 }
 
 function stateBadge(s) {
-  const icon = { queued: "…", running: "▶", succeeded: "✔", failed: "✖", cancelled: "■", cancelling: "■" }[s] || "•";
+  const icon = { queued: "…", compiling: "⚙", running: "▶", succeeded: "✔", failed: "✖", cancelled: "■", cancelling: "■" }[s] || "•";
   return h("span", { class: "badge state-" + s, "data-state": s }, `${icon} ${s}`);
 }
 
@@ -141,6 +151,7 @@ function classify(prop, root) {
   else if (s.type === "string") kind = "string";
   else if (s.type === "object" && s.properties) kind = "object";
   else if (s.type === "array" && s.items && ["number", "integer"].includes(s.items.type)) kind = "vector";
+  else if (s.type === "array" && s.items && (s.items.$ref || s.items.oneOf)) kind = "list";
   return { kind, nullable, s };
 }
 
@@ -154,22 +165,24 @@ function buildFields(schema, root, prefix, container, required) {
     const c = classify(prop, root);
     if (c.kind === "const") continue;
     const target = !prefix && ADVANCED.has(name) ? container.advanced : container.main;
+    if (c.kind === "list") { target.append(listEditor(name, path, c, root)); continue; }
     if (c.kind === "object") {
       const fs = h("fieldset", { class: "group", "data-path": path, "data-nullable": c.nullable ? "1" : null });
-      const legend = h("legend", {}, prop.title || name.replace(/_/g, " ").replace(/^./, (ch) => ch.toUpperCase()));
-      fs.append(legend);
-      if (c.s.description) fs.append(h("p", { class: "help" }, c.s.description.split("\n")[0]));
+      fs.append(h("legend", {}, fieldLabel(name)));
+      const [about, offText] = (c.s.description || "").split("\n")[0].split(/;\s*None:\s*/);
+      if (about) fs.append(h("p", { class: "help" }, plainHelp(about)));
       const inner = { main: h("div", { class: "fields" }), advanced: null };
       inner.advanced = inner.main;
       if (c.nullable) {
         const id = "f-" + path.replace(/\W/g, "_") + "-on";
         const cb = h("input", { type: "checkbox", id, class: "group-toggle", "data-toggle": path,
-          onchange: () => { inner.main.hidden = !cb.checked; } });
-        fs.append(h("label", { for: id, class: "inline" }, cb, " set explicitly (off: ", c.s.description?.split(";").pop().trim() || "default", ")"));
+          onchange: () => { inner.main.hidden = !cb.checked; if (cb.checked) fillFromPreset(fs); } });
+        fs.append(h("label", { for: id, class: "inline" }, cb, ` set explicitly (unticked: ${(offText || "the default").replace(/\.$/, "")})`));
         inner.main.hidden = true;
       }
       fs.append(inner.main);
       buildFields(c.s, root, path, inner, c.s.required || []);
+      linkUnitsToEnum(inner.main);
       target.append(fs);
       continue;
     }
@@ -183,12 +196,11 @@ function fieldRow(name, path, c, isRequired) {
     "aria-describedby": id + "-help " + id + "-err" };
   let input;
   if (name === "rock" && state.presets) {
-    input = h("select", attrs, state.presets.filter((p) => p.model === "elastic").map((p) =>
+    input = h("select", Object.assign({ "data-preset": "1" }, attrs), state.presets.filter((p) => p.model === "elastic").map((p) =>
       h("option", { value: p.name }, p.name)));
   } else if (c.kind === "enum") {
     input = h("select", attrs, c.nullable ? h("option", { value: "" }, "(none)") : null,
       s.enum.map((v) => h("option", { value: String(v) }, String(v))));
-    attrs["data-enum-type"] = typeof s.enum[0];
     input.dataset.enumType = typeof s.enum[0];
   } else if (c.kind === "boolean") {
     input = h("input", Object.assign({ type: "checkbox" }, attrs));
@@ -205,62 +217,99 @@ function fieldRow(name, path, c, isRequired) {
     input = h("textarea", Object.assign({ rows: 4, spellcheck: "false", placeholder: c.nullable ? "blank: automatic" : (isRequired ? "JSON (required)" : "JSON; blank: the default") }, attrs));
   }
   if (isRequired) input.dataset.required = "1";
+  const measured = c.kind === "number" || c.kind === "vector";
+  if (measured) { input.unitHost = h("span", { class: "unit-control" }); setUnit(input, unit); }
   setValue(input, s.default);
-  const limits = [];
-  if (s.minimum !== undefined) limits.push(`≥ ${s.minimum}`);
-  if (s.exclusiveMinimum !== undefined) limits.push(`> ${s.exclusiveMinimum}`);
-  if (s.maximum !== undefined) limits.push(`≤ ${s.maximum}`);
-  if (s.exclusiveMaximum !== undefined) limits.push(`< ${s.exclusiveMaximum}`);
-  const label = h("label", { for: id }, s.title || name, unit ? h("span", { class: "unit" }, ` [${unit}]`) : null,
-    isRequired ? h("abbr", { title: "required", class: "req" }, " *") : null);
-  const help = h("div", { class: "help", id: id + "-help" },
-    s.description ? s.description.split("\n")[0] : "", limits.length ? h("span", { class: "limits" }, ` Allowed: ${limits.join(", ")}.`) : null);
+  const bounds = [["minimum", "≥"], ["exclusiveMinimum", ">"], ["maximum", "≤"], ["exclusiveMaximum", "<"]].filter(([k]) => s[k] !== undefined);
+  const limits = bounds.map(([k, op]) => `${op} ${s[k]}`);
+  const limitUnit = unit && bounds.some(([k]) => s[k] !== 0) ? " " + unit : "";
+  const label = h("label", { for: id }, fieldLabel(name), isRequired ? h("abbr", { title: "required", class: "req" }, " *") : null);
+  const help = h("div", { class: "help", id: id + "-help" }, plainHelp(s.description),
+    limits.length ? h("span", { class: "limits" }, ` Allowed: ${limits.join(", ")}${limitUnit}.`) : null);
   const err = h("div", { class: "field-error", id: id + "-err", role: "alert", "aria-live": "polite" });
-  const row = h("div", { class: "field kind-" + c.kind, "data-field": path }, label,
-    c.kind === "boolean" ? h("div", {}, input, " ", h("span", { class: "help" }, "on / off")) : input, help, err);
-  if (name === "rock" && state.presets) {
-    const info = h("div", { class: "preset-info" });
-    const show = () => {
-      const p = state.presets.find((q) => q.name === input.value);
-      info.replaceChildren(p ? h("details", {}, h("summary", {}, "Preset parameters and sources"),
-        h("p", { class: "help" }, p.description),
-        h("table", { class: "kv" }, h("tbody", {}, Object.entries(p.parameters).map(([k, v]) =>
-          h("tr", {}, h("th", {}, k), h("td", {}, typeof v === "object" && v ? JSON.stringify(v) : fmtNum(v)),
-            h("td", { class: "help" }, p.sources[k] || "")))))) : "");
-    };
-    input.addEventListener("change", show); show();
-    row.append(info);
-  }
+  const control = c.kind === "boolean" ? h("div", {}, input, " ", h("span", { class: "help" }, "on / off"))
+    : measured ? h("div", { class: "input-row" }, input, input.unitHost) : input;
+  const row = h("div", { class: "field kind-" + c.kind, "data-field": path }, label, control, help, err);
+  if (input.dataset.preset) row.append(presetInfo(input));
   return row;
+}
+
+/* The parameters and sources of the preset chosen in `select`, kept in step with it. */
+function presetInfo(select) {
+  const info = h("div", { class: "preset-info" });
+  const show = () => {
+    const p = state.presets.find((q) => q.name === select.value);
+    info.replaceChildren(p ? h("details", {}, h("summary", {}, "Preset parameters and sources"),
+      h("p", { class: "help" }, p.description),
+      h("table", { class: "kv" }, h("tbody", {}, Object.entries(p.parameters).map(([k, v]) =>
+        h("tr", {}, h("th", {}, k), h("td", {}, typeof v === "object" && v ? JSON.stringify(v) : fmtNum(v)),
+          h("td", { class: "help" }, p.sources[k] || "")))))) : "");
+  };
+  select.addEventListener("change", show); show();
+  return info;
+}
+
+/* Ticking a nullable group whose off state is "the preset's" (failure) fills it with the values of the
+   preset chosen on the form, so the user edits the preset's criterion instead of starting from none/0. */
+function fillFromPreset(fieldset) {
+  const form = fieldset.closest("form"), select = form?.querySelector("[data-preset]");
+  const preset = select && state.presets?.find((p) => p.name === select.value);
+  const values = preset?.parameters?.[fieldset.dataset.path.split(".").pop()];
+  if (!values || typeof values !== "object") return;
+  for (const [k, v] of Object.entries(values)) {
+    const input = fieldset.querySelector(`[data-path="${fieldset.dataset.path}.${k}"][data-kind]`);
+    if (input) { setValue(input, v); input.dispatchEvent(new Event("change", { bubbles: true })); }
+  }
+}
+
+/* An enum whose description gives a unit per option ("'travel_distance': ... [m]; ...") sets the unit of the
+   sibling numbers described as "... by <enum name>" (failure.threshold follows failure.criterion). */
+function linkUnitsToEnum(container) {
+  for (const sel of container.querySelectorAll(":scope > .field > select[data-kind='enum']")) {
+    const name = sel.dataset.path.split(".").pop(), desc = sel.closest(".field").querySelector(".help").textContent;
+    const units = Object.fromEntries([...desc.matchAll(/'(\w+)':[^;]*?\[([^\]]+)\]/g)].map((m) => [m[1], m[2] === "-" ? "" : m[2]]));
+    if (!Object.keys(units).length) continue;
+    const followers = [...container.querySelectorAll(":scope > .field > .input-row > input[data-kind='number']")]
+      .filter((i) => i.closest(".field").querySelector(".help").textContent.includes("by " + name));
+    const apply = () => followers.forEach((i) => {
+      const v = i.value.trim() === "" ? null : toSI(Number(i.value), i), si = units[sel.value] ?? "";
+      if (si !== i.dataset.si) { setUnit(i, si); setValue(i, v); }
+    });
+    sel.addEventListener("change", apply); apply();
+  }
 }
 
 function setValue(input, v) {
   const kind = input.dataset.kind;
   if (kind === "boolean") input.checked = !!v;
-  else if (kind === "vector") input.value = Array.isArray(v) ? v.join(", ") : "";
+  else if (kind === "number" || kind === "vector") {
+    const values = Array.isArray(v) ? v : (typeof v === "number" ? [v] : []);
+    setUnit(input, input.dataset.si || "", readableFactor(input.dataset.si, values));
+    input.value = kind === "vector" ? values.map((x) => fromSI(x, input)).join(", ") : (typeof v === "number" ? String(fromSI(v, input)) : "");
+  }
   else if (kind === "json") input.value = v === undefined || v === null ? "" : JSON.stringify(v, null, 1);
   else input.value = v === undefined || v === null ? "" : String(v);
 }
 
+/* The problem with a number input's value (in its displayed unit) against its SI limits, or null. */
 function checkNumber(input) {
   const raw = input.value.trim(), d = input.dataset;
-  if (raw === "") {
-    if (d.required) return "required";
-    return null;
-  }
-  const v = Number(raw);
-  if (!isFinite(v)) return "not a number";
+  if (raw === "") return d.required ? "required" : null;
+  if (!isFinite(Number(raw))) return "not a number";
+  const v = toSI(Number(raw), input), unit = d.si ? " " + d.si : "";
+  const shown = (limit) => `${limit}${Number(limit) !== 0 ? unit : ""}`;
   if (d.integer && !Number.isInteger(v)) return "must be a whole number";
-  if (d.minimum !== undefined && v < Number(d.minimum)) return `must be ≥ ${d.minimum}`;
-  if (d.exclusiveMinimum !== undefined && v <= Number(d.exclusiveMinimum)) return `must be > ${d.exclusiveMinimum}`;
-  if (d.maximum !== undefined && v > Number(d.maximum)) return `must be ≤ ${d.maximum}`;
-  if (d.exclusiveMaximum !== undefined && v >= Number(d.exclusiveMaximum)) return `must be < ${d.exclusiveMaximum}`;
+  if (d.minimum !== undefined && v < Number(d.minimum)) return `must be ≥ ${shown(d.minimum)}`;
+  if (d.exclusiveMinimum !== undefined && v <= Number(d.exclusiveMinimum)) return `must be > ${shown(d.exclusiveMinimum)}`;
+  if (d.maximum !== undefined && v > Number(d.maximum)) return `must be ≤ ${shown(d.maximum)}`;
+  if (d.exclusiveMaximum !== undefined && v >= Number(d.exclusiveMaximum)) return `must be < ${shown(d.exclusiveMaximum)}`;
   return null;
 }
 
 /* Read the form into a spec; returns {spec, errors: {path: message}}. */
 function readForm(form) {
   const spec = { scenario: form.dataset.scenario }, errors = {};
+  for (const fs of form.querySelectorAll("fieldset[data-list]")) setPath(spec, fs.dataset.list, []);
   const skip = [...form.querySelectorAll("fieldset[data-nullable='1']")]
     .filter((fs) => !fs.querySelector(":scope > label .group-toggle").checked).map((fs) => fs.dataset.path);
   for (const p of skip) setPath(spec, p, null);
@@ -273,13 +322,13 @@ function readForm(form) {
     else if (kind === "number") {
       const msg = checkNumber(input);
       if (msg) { errors[path] = msg; continue; }
-      if (raw === "") { if (nullable) value = null; else continue; } else value = Number(raw);
+      if (raw === "") { if (nullable) value = null; else continue; } else value = toSI(Number(raw), input);
     } else if (kind === "enum") {
       if (raw === "") { if (nullable) value = null; else continue; }
       else value = input.dataset.enumType === "number" ? Number(raw) : raw;
     } else if (kind === "vector") {
       if (raw === "") { if (input.dataset.required) errors[path] = "required"; continue; }
-      value = raw.split(/[\s,;]+/).filter(Boolean).map(Number);
+      value = raw.split(/[\s,;]+/).filter(Boolean).map((x) => toSI(Number(x), input));
       if (value.some((x) => !isFinite(x))) { errors[path] = "numbers separated by commas"; continue; }
     } else if (kind === "json") {
       if (raw === "") { if (input.dataset.required) errors[path] = "required"; else if (nullable) setPath(spec, path, null); continue; }
@@ -297,7 +346,10 @@ function readForm(form) {
 function setPath(obj, path, value) {
   const parts = path.split(".");
   let o = obj;
-  for (const p of parts.slice(0, -1)) { if (typeof o[p] !== "object" || o[p] === null) o[p] = {}; o = o[p]; }
+  parts.slice(0, -1).forEach((p, i) => {
+    if (typeof o[p] !== "object" || o[p] === null) o[p] = /^\d+$/.test(parts[i + 1]) ? [] : {};
+    o = o[p];
+  });
   o[parts[parts.length - 1]] = value;
 }
 
@@ -305,6 +357,7 @@ function fillForm(form, spec, prefix = "") {
   for (const [k, v] of Object.entries(spec)) {
     const path = prefix ? `${prefix}.${k}` : k;
     const fs = form.querySelector(`fieldset[data-path="${path}"]`);
+    if (fs?.setItems) { fs.setItems(v); continue; }
     if (fs) {
       const toggle = fs.querySelector(":scope > label .group-toggle");
       if (toggle) { toggle.checked = v !== null; toggle.dispatchEvent(new Event("change")); }
@@ -378,8 +431,15 @@ async function homeView(main) {
     h("div", { class: "row" }, h("label", { for: "job-filter" }, "Show "),
       h("select", { id: "job-filter", onchange: () => refreshJobs() }, ["all", "queued", "running", "succeeded", "failed", "cancelled"].map((s) => h("option", { value: s }, s))),
       h("button", { type: "button", onclick: () => refreshJobs() }, "Refresh")),
-    h("div", { id: "job-list" }, "Loading…"));
-  main.replaceChildren(h("div", { class: "layout" }, formBox, jobsBox));
+    h("div", { id: "job-list" }, "Loading…"),
+    h("div", { class: "actions" }, h("button", { type: "button", id: "compare-selected", disabled: true, onclick: () => {
+      location.hash = "#/compare/" + [...document.querySelectorAll("input.compare-pick:checked")].map((c) => c.value).join(",");
+    } }, "Compare selected jobs"), h("span", { class: "help" }, "Tick two or more finished jobs to see their metrics and images side by side.")));
+  jobsBox.addEventListener("change", (ev) => {
+    if (ev.target.matches("input.compare-pick")) $("#compare-selected").disabled = document.querySelectorAll("input.compare-pick:checked").length < 2;
+  });
+  main.replaceChildren(h("nav", { class: "jump", "aria-label": "On this page" }, h("a", { href: "#jobs", onclick: jumpTo("jobs") }, "↓ Jobs"),
+    h("a", { href: "#new-job", onclick: jumpTo("new-job") }, "↓ New job")), h("div", { class: "layout" }, formBox, jobsBox));
   buildJobForm(formBox, { onSubmitted: () => refreshJobs() });
   await refreshJobs();
 }
@@ -402,28 +462,50 @@ function buildJobForm(box, { onSubmitted, submitLabel = "Submit job", onSpec } =
     const main = h("div", { class: "fields" }), advanced = h("div", { class: "fields" });
     buildFields(schema, schema, "", { main, advanced }, schema.required || []);
     const status = h("div", { class: "submit-status", role: "status", "aria-live": "polite" });
-    form.append(h("div", { class: "form-errors", role: "alert", hidden: true }), main,
+    const button = h("button", { type: "submit", class: "primary", id: "submit-job" }, submitLabel);
+    const estimate = h("div", { class: "estimate help", id: "estimate", hidden: true });
+    const sketch = schema.properties?.bodies ? h("figure", { class: "sketch-box", id: "geometry-sketch" }) : null;
+    form.append(h("div", { class: "form-errors", role: "alert", hidden: true }), ...(sketch ? [sketch] : []), main,
       h("details", { class: "advanced" }, h("summary", {}, "Advanced settings"), advanced),
-      h("div", { class: "actions" }, h("button", { type: "submit", class: "primary", id: "submit-job" }, submitLabel), status));
+      estimate, h("div", { class: "actions" }, button, status));
     if (values) fillForm(form, values);
+    harmoniseUnits(form);
+    const redraw = () => {
+      const { spec } = readForm(form);
+      sketch?.replaceChildren(geometrySketch(spec), h("figcaption", { class: "help" }, "Preview of the bodies and walls (x across, z up)."));
+      showEstimate(estimate, spec);
+    };
+    form.addEventListener("input", redraw);
+    form.addEventListener("change", redraw);
+    redraw();
     form.addEventListener("input", (ev) => {
       const row = ev.target.closest(".field"); if (!row) return;
       row.classList.remove("invalid"); $(".field-error", row).textContent = "";
       if (ev.target.dataset.kind === "number") { const msg = checkNumber(ev.target); if (msg) { $(".field-error", row).textContent = "⚠ " + msg; row.classList.add("invalid"); } }
     });
+    /* One submission at a time: the button stays disabled while it is in flight and for a moment after a
+       success, so a double click (or Enter pressed twice) queues one job. */
     form.addEventListener("submit", async (ev) => {
       ev.preventDefault();
+      if (button.disabled) return;
       clearErrors(form);
       const { spec, errors } = readForm(form);
       if (Object.keys(errors).length) { showErrors(form, Object.entries(errors), "client"); status.textContent = "Not submitted."; return; }
-      if (onSpec) { onSpec(spec, form); return; }
-      status.textContent = "Submitting…";
-      const resp = await api("/v1/jobs", { method: "POST", json: spec });
-      const body = await resp.json().catch(() => ({}));
-      if (resp.status === 422) { showErrors(form, mapServerErrors(body.errors), "server"); status.textContent = "Rejected (422)."; return; }
-      if (!resp.ok) { status.textContent = problemText(body, resp.status); return; }
-      status.replaceChildren("Submitted ", h("a", { href: `#/jobs/${body.id}` }, body.id), ".");
-      onSubmitted && onSubmitted(body);
+      button.disabled = true;
+      let cooldown = 0;
+      try {
+        if (onSpec) { await onSpec(spec, form); return; }
+        status.textContent = "Submitting…";
+        const resp = await api("/v1/jobs", { method: "POST", json: spec });
+        const body = await resp.json().catch(() => ({}));
+        if (resp.status === 422) { showErrors(form, mapServerErrors(body.errors), "server"); status.textContent = "Rejected (422)."; return; }
+        if (!resp.ok) { status.textContent = problemText(body, resp.status); return; }
+        status.replaceChildren("Submitted ", h("a", { href: `#/jobs/${body.id}` }, body.id), ".");
+        cooldown = 1500;
+        onSubmitted && onSubmitted(body);
+      } finally {
+        setTimeout(() => { button.disabled = false; }, cooldown);
+      }
     });
     formHost.replaceChildren(form);
   };
@@ -439,6 +521,22 @@ function buildJobForm(box, { onSubmitted, submitLabel = "Submit job", onSpec } =
   return { getForm: () => form };
 }
 
+/* The service's run-time and memory estimate of `spec`, when it offers one (POST /v1/estimate, assumed to
+   answer a flat object of numbers such as particles, wall_time_s, memory_bytes): each numeric field is
+   shown with the unit its name ends in. Debounced; hidden when the route is missing or the spec invalid. */
+function showEstimate(box, spec) {
+  clearTimeout(state.estimateTimer);
+  if (state.noEstimate) return;
+  state.estimateTimer = setTimeout(async () => {
+    const resp = await api("/v1/estimate", { method: "POST", json: spec }).catch(() => null);
+    if (resp && [404, 405].includes(resp.status)) { state.noEstimate = true; box.hidden = true; return; }
+    const body = resp?.ok ? await resp.json().catch(() => null) : null;
+    const shown = Object.entries(body || {}).filter(([, v]) => typeof v === "number");
+    box.hidden = !shown.length;
+    box.replaceChildren("Estimate before submitting: ", shown.map(([k, v]) => `${prettyKey(k)} ${fmtNum(v)}${metricUnit(k) ? " " + metricUnit(k) : ""}`).join(" · "));
+  }, 600);
+}
+
 async function refreshJobs() {
   const list = $("#job-list");
   if (!list) return;
@@ -447,13 +545,16 @@ async function refreshJobs() {
   try { page = await apiJSON("/v1/jobs?limit=50" + (filter !== "all" ? `&status=${filter}` : "")); }
   catch (e) { list.textContent = e.message; return; }
   if (!page.items.length) { list.replaceChildren(h("p", { class: "help" }, "No jobs yet. Fill in the form and submit one.")); return; }
-  const table = h("table", { class: "jobs" }, h("thead", {}, h("tr", {}, ["Job", "State", "Progress", "Simulated", ""].map((t) => h("th", { scope: "col" }, t)))),
+  const table = h("table", { class: "jobs" }, h("thead", {}, h("tr", {}, ["", "Job", "State", "Progress", "Simulated", ""].map((t) => h("th", { scope: "col" }, t)))),
     h("tbody", {}, page.items.map(jobRow)));
   list.replaceChildren(table);
   for (const j of page.items) if (!TERMINAL.has(j.state)) watchJob(j.id);
   clearTimeout(state.listTimer);
   if (page.items.some((j) => !TERMINAL.has(j.state))) state.listTimer = setTimeout(refreshJobs, 5000);
 }
+
+/* A click handler scrolling to the element `id` (the hash belongs to the router). */
+function jumpTo(id) { return (ev) => { ev.preventDefault(); document.getElementById(id)?.scrollIntoView(); }; }
 
 function jobRow(j) {
   const tr = h("tr", { "data-job": j.id, "data-state": j.state });
@@ -463,6 +564,7 @@ function jobRow(j) {
 
 function fillJobRow(tr, j) {
   tr.dataset.state = j.state;
+  const picked = tr.querySelector("input.compare-pick")?.checked;
   const actions = h("td", { class: "actions" });
   if (!TERMINAL.has(j.state)) actions.append(h("button", { type: "button", class: "cancel", onclick: () => cancelJob(j.id) }, "Cancel"));
   else actions.append(h("button", { type: "button", class: "delete", onclick: async () => {
@@ -470,11 +572,19 @@ function fillJobRow(tr, j) {
     await api(`/v1/jobs/${j.id}`, { method: "DELETE" }); refreshJobs();
   } }, "Delete"));
   tr.replaceChildren(
+    h("td", { "data-label": "Compare", class: "pick" }, h("input", { type: "checkbox", class: "compare-pick", value: j.id,
+      checked: picked, "aria-label": `compare ${j.title || j.id}` })),
     h("td", { "data-label": "Job" }, h("a", { href: `#/jobs/${j.id}`, class: "job-link" }, j.title || j.id), h("div", { class: "help" }, `${j.scenario} · ${j.id}`)),
-    h("td", { "data-label": "State" }, stateBadge(j.state), j.error ? h("div", { class: "help err" }, j.error) : null),
+    h("td", { "data-label": "State" }, stateBadge(j.state), progressMessage(j), j.error ? h("div", { class: "help err" }, j.error) : null),
     h("td", { "data-label": "Progress" }, progressBar(j.progress.fraction, `progress of ${j.title || j.id}`)),
     h("td", { "data-label": "Simulated" }, `${fmtNum(j.progress.time)} s, ${j.progress.step} steps`),
     actions);
+}
+
+/* The job's progress message (e.g. while compiling), when the service sends one in progress.message. */
+function progressMessage(j) {
+  const msg = j.progress?.message;
+  return typeof msg === "string" && msg ? h("div", { class: "help progress-message" }, msg) : null;
 }
 
 function watchJob(id, onUpdate) {
@@ -500,7 +610,7 @@ async function cancelJob(id) {
 }
 
 /* ---------- job view ---------- */
-const SUFFIX_UNITS = [["_m2_s2", "m²/s²"], ["_m_s", "m/s"], ["_per_s", "1/s"], ["_pa", "Pa"], ["_mb", "MB"], ["_percent", "%"],
+const SUFFIX_UNITS = [["_m2_s2", "m²/s²"], ["_m_s", "m/s"], ["_per_s", "1/s"], ["_pa", "Pa"], ["_mb", "MB"], ["_bytes", "B"], ["_percent", "%"],
   ["_kg", "kg"], ["_j", "J"], ["_n", "N"], ["_m", "m"], ["_s", "s"]];
 
 function metricUnit(key, siblings) {
@@ -591,7 +701,7 @@ async function jobView(main, id) {
       h("table", { class: "kv" }, h("tbody", {},
         h("tr", {}, h("th", {}, "Job"), h("td", {}, j.id)),
         h("tr", {}, h("th", {}, "Scenario"), h("td", {}, j.scenario)),
-        h("tr", {}, h("th", {}, "State"), h("td", { id: "job-state" }, stateBadge(j.state), j.error ? h("div", { class: "err" }, j.error) : null)),
+        h("tr", {}, h("th", {}, "State"), h("td", { id: "job-state" }, stateBadge(j.state), progressMessage(j), j.error ? h("div", { class: "err" }, j.error) : null)),
         h("tr", {}, h("th", {}, "Progress"), h("td", { id: "job-progress" }, progressBar(j.progress.fraction, "job progress"), ` ${fmtNum(j.progress.time)} s simulated, ${j.progress.step} steps, ${fmtNum(j.progress.wall_s)} s wall`)),
         h("tr", {}, h("th", {}, "Attempts"), h("td", {}, `${j.attempts} of ${j.max_attempts}`)),
         h("tr", {}, h("th", {}, "Submitted"), h("td", {}, new Date(j.timings.created_at).toLocaleString(), j.timings.run_s != null ? ` · ran ${fmtNum(j.timings.run_s)} s` : "")))),
@@ -640,17 +750,26 @@ async function renderResults(box, job) {
       series: [{ name: "crater", x: profile.r.map((v) => v * 1e3), y: profile.d.map((v) => -Math.abs(v) * 1e3) }] });
   } else if (job.scenario === "waterjet") cBox.append(h("h3", {}, "Crater profile"), h("p", { class: "help" }, "This service does not serve the crater profile; the crater numbers are in the metrics table."));
   const iBox = h("div", { id: "images" }, h("h3", {}, "Images"));
-  const images = imagesR.ok ? (await imagesR.json()).items : [];
-  if (!images.length) iBox.append(h("p", { class: "help" }, "No images (the service may run with JETSPH_RENDER=false)."));
+  const all = imagesR.ok ? (await imagesR.json()).items : [];
+  const animation = all.find((im) => im.name === ANIMATION);
+  const images = all.filter((im) => im !== animation);
+  if (!all.length) iBox.append(h("p", { class: "help" }, "No images (the service may run with JETSPH_RENDER=false)."));
   const gallery = h("div", { class: "gallery" });
-  for (const im of images) {
-    const img = h("img", { alt: im.name.replace(/\.png$/, "").replace(/_/g, " "), loading: "lazy" });
-    if (apiKey()) api(im.url).then((r) => r.blob()).then((b) => { img.src = URL.createObjectURL(b); });
-    else img.src = im.url;
-    gallery.append(h("figure", {}, h("a", { href: im.url, target: "_blank" }, img), h("figcaption", {}, im.name)));
-  }
+  for (const im of images) gallery.append(h("figure", {}, h("a", { href: im.url, target: "_blank" }, imageElement(im)), h("figcaption", {}, im.name)));
   iBox.append(gallery);
-  box.replaceChildren(h("h2", {}, "Results"), mBox, cBox, pBox, iBox);
+  const aBox = animation ? h("figure", { id: "animation" }, h("h3", {}, "Animation"), imageElement(animation),
+    h("figcaption", { class: "help" }, "The run from start to end.")) : null;
+  box.replaceChildren(h("h2", {}, "Results"), aBox, mBox, cBox, pBox, iBox);
+}
+
+const ANIMATION = "animation.gif";  // written beside the PNGs by the renderer, listed by /v1/jobs/{id}/images
+
+/* An <img> of an image listed by the images endpoint (fetched with the API key when one is set). */
+function imageElement(im) {
+  const img = h("img", { alt: im.name.replace(/\.(png|gif)$/, "").replace(/_/g, " "), loading: "lazy" });
+  if (apiKey()) api(im.url).then((r) => r.blob()).then((b) => { img.src = URL.createObjectURL(b); });
+  else img.src = im.url;
+  return img;
 }
 
 /* ---------- sweeps ---------- */
@@ -671,13 +790,20 @@ async function sweepsView(main) {
   const listBox = h("section", { class: "card", id: "sweeps" }, h("h2", {}, "Sweeps"), h("div", { id: "sweep-list" }));
   main.replaceChildren(h("div", { class: "layout" }, box, listBox));
   const paramSel = h("select", { id: "sweep-param" });
-  const valuesIn = h("input", { id: "sweep-values", type: "text", placeholder: "e.g. 100, 150, 200", "aria-describedby": "sweep-values-err" });
+  const valuesIn = h("input", { id: "sweep-values", name: "sweep values", type: "text", placeholder: "e.g. 100, 150, 200", "aria-describedby": "sweep-values-err" });
+  valuesIn.unitHost = h("span", { class: "unit-control" });
   const err = h("div", { class: "field-error", id: "sweep-values-err", role: "alert" });
   const sweepStatus = h("div", { class: "submit-status", role: "status" });
   const ctl = buildJobForm(box, { submitLabel: "Start sweep", onSpec: (spec, form) => startSweep(spec, form) });
   const vary = h("fieldset", { class: "group", id: "sweep-vary" }, h("legend", {}, "Vary"),
     h("div", { class: "field" }, h("label", { for: "sweep-param" }, "Parameter"), paramSel),
-    h("div", { class: "field" }, h("label", { for: "sweep-values" }, "Values (in the parameter's unit)"), valuesIn, err), sweepStatus);
+    h("div", { class: "field" }, h("label", { for: "sweep-values" }, "Values"), h("div", { class: "input-row" }, valuesIn, valuesIn.unitHost), err), sweepStatus);
+  /* The values are typed in the unit shown beside them, at first the parameter's unit on the form. */
+  const syncUnit = () => {
+    const input = ctl.getForm().querySelector(`[data-path="${paramSel.value}"]`);
+    if (input) setUnit(valuesIn, input.dataset.si || "", Number(input.dataset.factor || 1));
+  };
+  paramSel.addEventListener("change", syncUnit);
   box.insertBefore(vary, box.children[2]);
   const syncParams = () => {
     const form = ctl.getForm();
@@ -689,6 +815,7 @@ async function sweepsView(main) {
     }));
     if ([...paramSel.options].some((o) => o.value === prev)) paramSel.value = prev;
     else if ([...paramSel.options].some((o) => o.value === "jet_velocity")) paramSel.value = "jet_velocity";
+    syncUnit();
   };
   new MutationObserver(syncParams).observe(box, { childList: true, subtree: false });
   box.addEventListener("change", (ev) => { if (ev.target.id === "scenario" || ev.target.id === "example") setTimeout(syncParams, 300); });
@@ -696,11 +823,14 @@ async function sweepsView(main) {
 
   async function startSweep(base, form) {
     err.textContent = "";
-    const values = valuesIn.value.split(/[\s,;]+/).filter(Boolean).map(Number);
+    const values = valuesIn.value.split(/[\s,;]+/).filter(Boolean).map((v) => toSI(Number(v), valuesIn));
     if (values.length < 2 || values.some((v) => !isFinite(v))) { err.textContent = "⚠ give at least two numbers, separated by commas"; valuesIn.focus(); return; }
     const path = paramSel.value;
     const input = form.querySelector(`[data-path="${path}"]`);
-    for (const v of values) { const old = input.value; input.value = String(v); const msg = checkNumber(input); input.value = old; if (msg) { err.textContent = `⚠ ${v}: ${msg}`; return; } }
+    for (const v of values) {
+      const msg = checkNumber({ value: String(v), dataset: Object.assign({}, input.dataset, { factor: "1" }) });
+      if (msg) { err.textContent = `⚠ ${v} ${input.dataset.si || ""}: ${msg}`; return; }
+    }
     if (path === "jet_velocity") base.driving_pressure = null;
     if (path === "driving_pressure") base.jet_velocity = null;
     sweepStatus.textContent = "Starting…";
@@ -769,8 +899,7 @@ async function sweepView(main, id) {
     if (!metrics) metrics = p.metrics || null;
     return { jobId, job, value, metrics, state: job?.state || p.state };
   }));
-  const flat = (m) => { const out = {}; const walk = (o, pre) => { for (const [k, v] of Object.entries(o || {})) { if (typeof v === "number") out[pre + k] = v; else if (v && typeof v === "object" && !Array.isArray(v)) walk(v, pre + k + "."); } }; walk(m, ""); return out; };
-  points.forEach((p) => { p.flat = flat(p.metrics); });
+  points.forEach((p) => { p.flat = flatLeaves(p.metrics); });
   const keys = [...new Set(points.flatMap((p) => Object.keys(p.flat)))];
   const preferred = ["scenario.crater_depth_m", "scenario.peak_impact_pressure_pa", "scenario.excavated_ratio_percent", "run.steps"];
   const metricSel = h("select", { id: "sweep-metric" }, keys.map((k) => h("option", { value: k }, k)));
@@ -811,6 +940,7 @@ async function route() {
   document.querySelectorAll("nav a").forEach((a) => a.removeAttribute("aria-current"));
   try {
     if ((m = hash.match(/^\/jobs\/([^/]+)$/))) { state.view = "job"; await jobView(main, decodeURIComponent(m[1])); }
+    else if ((m = hash.match(/^\/compare\/([^/]*)$/))) { state.view = "compare"; await compareView(main, decodeURIComponent(m[1]).split(",").filter(Boolean)); }
     else if ((m = hash.match(/^\/sweeps\/([^/]+)$/))) { state.view = "sweep"; $("[data-nav=sweeps]").setAttribute("aria-current", "page"); await sweepView(main, decodeURIComponent(m[1])); }
     else if (hash === "/sweeps") { state.view = "sweeps"; $("[data-nav=sweeps]").setAttribute("aria-current", "page"); await sweepsView(main); }
     else { state.view = "home"; $("[data-nav=home]").setAttribute("aria-current", "page"); await homeView(main); }

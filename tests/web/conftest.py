@@ -23,11 +23,16 @@ PHONE = {"width": 390, "height": 844}
 
 
 @pytest.fixture(scope="module")
-def service(warm_engine, tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
+def web_settings(tmp_path_factory: pytest.TempPathFactory) -> Settings:
+    """Settings of the service below: two in-process workers, small caps (its job folders: .jobs_dir)."""
+    return Settings(data_dir=tmp_path_factory.mktemp("web"), workers=2, max_particles=50_000,
+                    max_end_time=5.0, **FAST)
+
+
+@pytest.fixture(scope="module")
+def service(warm_engine, web_settings: Settings) -> Iterator[str]:
     """Base URL of a real service with two in-process workers, serving web/ at /."""
-    settings = Settings(data_dir=tmp_path_factory.mktemp("web"), workers=2, max_particles=50_000,
-                        max_end_time=5.0, **FAST)
-    with live_app(settings, run_workers=True) as client:
+    with live_app(web_settings, run_workers=True) as client:
         yield str(client.base_url).rstrip("/")
 
 
@@ -73,3 +78,28 @@ def page(browser, service: str, artifacts: Path, request: pytest.FixtureRequest)
     yield p
     context.close()
     assert not errors, f"JavaScript errors on the page: {errors}"
+
+
+def open_form(page, example: str | None = None, scenario: str | None = None):
+    """The job form at /, for `scenario` or filled from the shipped `example`."""
+    page.goto("/")
+    page.wait_for_selector("form.spec-form")
+    if scenario:
+        page.select_option("#scenario", scenario)
+    if example:
+        page.select_option("#example", example)
+        page.wait_for_function("document.querySelector('form.spec-form').dataset.scenario && "
+                               "document.querySelector('[data-path=\"title\"]').value !== ''")
+    return page.locator("form.spec-form")
+
+
+def fill_in(form, path: str, text: str, unit: str | None = None) -> None:
+    """Type `text` into the field at spec `path`, first choosing its display `unit` (e.g. "s", "mm")."""
+    if unit is not None:
+        form.locator(f"select[data-unit-for='{path}']").select_option(label=unit)
+    form.locator(f"[data-path='{path}'][data-kind]").fill(text)
+
+
+def form_spec(page) -> dict:
+    """The spec the form would submit now (the page's own readForm, in SI)."""
+    return page.evaluate("readForm(document.querySelector('form.spec-form')).spec")

@@ -8,29 +8,17 @@ import re
 import httpx
 import pytest
 
-from tests.web.conftest import PHONE
+from tests.web.conftest import PHONE, fill_in, open_form
 
 JOB_S = 240_000  # [ms] longest wait for a tiny job (a few seconds warm; a recompile takes minutes)
-
-
-def open_form(page, example: str | None = None, scenario: str | None = None):
-    page.goto("/")
-    page.wait_for_selector("form.spec-form")
-    if scenario:
-        page.select_option("#scenario", scenario)
-    if example:
-        page.select_option("#example", example)
-        page.wait_for_function("document.querySelector('form.spec-form').dataset.scenario && "
-                               "document.querySelector('[data-path=\"title\"]').value !== ''")
-    return page.locator("form.spec-form")
 
 
 def test_submit_tiny_example_watch_it_and_read_the_results(page, api: httpx.Client):
     open_form(page, "tiny_tank_2d")
     assert page.locator("form.spec-form").get_attribute("data-scenario") == "custom"
     spacing = page.locator(".field[data-field='particle_spacing']")
-    assert spacing.locator("input").input_value() == "0.01"
-    assert "[m]" in spacing.locator("label").inner_text()  # the unit from the schema's description
+    assert spacing.locator("input").input_value() == "10"   # 0.01 m, shown in the readable unit
+    assert spacing.locator("select.unit-select option:checked").inner_text() == "mm"
     page.shot("form-filled-from-example")
     page.click("#submit-job")
     page.wait_for_selector(".submit-status a")
@@ -52,10 +40,10 @@ def test_submit_tiny_example_watch_it_and_read_the_results(page, api: httpx.Clie
     steps = page.locator("#metrics tr[data-metric='steps']")
     assert int(steps.locator("td.num").inner_text()) > 0
     assert page.locator("#metrics tr[data-metric='wall_time_s'] td.unit").inner_text() == "s"
-    # a plot is drawn: an SVG line with many points and labelled axes
-    line = page.locator("#plots svg polyline.series").first
-    assert len(line.get_attribute("points").split()) > 3
-    assert "time [s]" in page.locator("#plots svg").first.inner_html()
+    # a plot is drawn (uPlot): a line of many points and labelled axes
+    plot = page.locator("#plots figure.plot").first
+    assert int(plot.get_attribute("data-points")) > 3
+    assert "time [s]" in plot.inner_text()
     # an image is shown (decoded, not a broken icon), when the service renders them
     images = api.get(f"/v1/jobs/{job_id}/images").json()["items"]
     if images:
@@ -77,7 +65,8 @@ def test_field_errors_from_the_form_limits_and_from_the_api(page, api: httpx.Cli
     before = len(api.get("/v1/jobs").json()["items"])
     form = open_form(page, scenario="waterjet")
     spacing = form.locator(".field[data-field='particle_spacing']")
-    assert spacing.locator("input").input_value() == "0.0001"       # default filled
+    assert spacing.locator("input").input_value() == "100"          # default filled: 0.0001 m in µm
+    assert spacing.locator("select.unit-select option:checked").inner_text() == "µm"
     assert "> 0" in spacing.locator(".help").inner_text()           # limit shown
     spacing.locator("input").fill("-1")
     page.click("#submit-job")
@@ -87,9 +76,9 @@ def test_field_errors_from_the_form_limits_and_from_the_api(page, api: httpx.Cli
     assert len(api.get("/v1/jobs").json()["items"]) == before      # nothing was sent
 
     # a value within the field's own limits that the engine rejects: the API's 422 lands on the field
-    spacing.locator("input").fill("0.0001")
+    spacing.locator("input").fill("100")
     standoff = form.locator(".field[data-field='standoff']")
-    standoff.locator("input").fill("0.0001")
+    fill_in(form, "standoff", "0.1", unit="mm")
     page.click("#submit-job")
     error = standoff.locator(".field-error")
     error.wait_for()
@@ -100,9 +89,9 @@ def test_field_errors_from_the_form_limits_and_from_the_api(page, api: httpx.Cli
     assert len(api.get("/v1/jobs").json()["items"]) == before
 
     # the service's own cap (JETSPH_MAX_END_TIME) names end_time
-    standoff.locator("input").fill("0.005")
-    form.locator("[data-path='end_time']").fill("9")
-    form.locator("[data-path='output_interval']").fill("1")
+    fill_in(form, "standoff", "5", unit="mm")
+    fill_in(form, "end_time", "9", unit="s")
+    fill_in(form, "output_interval", "1", unit="s")
     page.click("#submit-job")
     form.locator(".field[data-field='end_time'] .field-error").wait_for()
     assert "exceeds the cap" in form.locator(".field[data-field='end_time'] .field-error").inner_text()
@@ -112,8 +101,8 @@ def test_field_errors_from_the_form_limits_and_from_the_api(page, api: httpx.Cli
 def test_cancel_a_running_job(page, api: httpx.Client):
     form = open_form(page, "tiny_tank_2d")
     form.locator("[data-path='title']").fill("long tank to cancel")
-    form.locator("[data-path='end_time']").fill("4")
-    form.locator("[data-path='output_interval']").fill("0.5")
+    fill_in(form, "end_time", "4", unit="s")
+    fill_in(form, "output_interval", "0.5", unit="s")
     page.click("#submit-job")
     page.wait_for_selector(".submit-status a")
     job_id = page.locator(".submit-status a").inner_text()
@@ -139,6 +128,7 @@ def test_sweep_plots_the_metric_against_the_parameter(page, api: httpx.Client):
     page.wait_for_function("document.querySelector('[data-path=\"title\"]').value !== ''")
     page.wait_for_function("[...document.querySelectorAll('#sweep-param option')].some(o => o.value === 'end_time')")
     page.select_option("#sweep-param", "end_time")
+    page.select_option("select[data-unit-for='sweep-values']", label="s")
     page.fill("#sweep-values", "0.02, 0.04")
     page.shot("sweep-form")
     page.click("#submit-job")
@@ -146,9 +136,9 @@ def test_sweep_plots_the_metric_against_the_parameter(page, api: httpx.Client):
     page.wait_for_function("document.querySelectorAll('.sweep-table tbody tr[data-state=succeeded]').length === 2",
                            timeout=2 * JOB_S)  # two points at once: both may recompile a changed engine
     page.select_option("#sweep-metric", "run.steps")
-    line = page.locator("#sweep-plot svg polyline.series")
-    assert len(line.get_attribute("points").split()) == 2
-    assert "end_time" in page.locator("#sweep-plot svg").inner_html()
+    plot = page.locator("#sweep-plot figure.plot")
+    assert plot.get_attribute("data-points") == "2"
+    assert "end_time" in plot.inner_text()
     cells = page.locator(".sweep-table tbody tr td:nth-child(3)").all_inner_texts()
     assert int(cells[1]) > int(cells[0])                            # twice the time, more steps
     if not has_route:
