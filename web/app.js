@@ -815,7 +815,7 @@ async function sweepsView(main) {
     }));
     if ([...paramSel.options].some((o) => o.value === prev)) paramSel.value = prev;
     else if ([...paramSel.options].some((o) => o.value === "jet_velocity")) paramSel.value = "jet_velocity";
-    syncUnit();
+    if (paramSel.value !== prev) syncUnit();   // keep a unit the user chose for the same parameter
   };
   new MutationObserver(syncParams).observe(box, { childList: true, subtree: false });
   box.addEventListener("change", (ev) => { if (ev.target.id === "scenario" || ev.target.id === "example") setTimeout(syncParams, 300); });
