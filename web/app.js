@@ -263,7 +263,8 @@ function fillFromPreset(fieldset) {
 }
 
 /* An enum whose description gives a unit per option ("'travel_distance': ... [m]; ...") sets the unit of the
-   sibling numbers described as "... by <enum name>" (failure.threshold follows failure.criterion). */
+   sibling numbers described as "... by <enum name>" (failure.threshold follows failure.criterion); a number
+   whose unit changes is cleared, since it now means another quantity. */
 function linkUnitsToEnum(container) {
   for (const sel of container.querySelectorAll(":scope > .field > select[data-kind='enum']")) {
     const name = sel.dataset.path.split(".").pop(), desc = sel.closest(".field").querySelector(".help").textContent;
@@ -272,8 +273,8 @@ function linkUnitsToEnum(container) {
     const followers = [...container.querySelectorAll(":scope > .field > .input-row > input[data-kind='number']")]
       .filter((i) => i.closest(".field").querySelector(".help").textContent.includes("by " + name));
     const apply = () => followers.forEach((i) => {
-      const v = i.value.trim() === "" ? null : toSI(Number(i.value), i), si = units[sel.value] ?? "";
-      if (si !== i.dataset.si) { setUnit(i, si); setValue(i, v); }
+      const si = units[sel.value] ?? "";
+      if (si !== i.dataset.si) { setUnit(i, si); setValue(i, null); }
     });
     sel.addEventListener("change", apply); apply();
   }
@@ -679,7 +680,7 @@ function plotBox(ts, defaults, dim) {
   const draw = (col) => {
     area.replaceChildren();
     const unit = seriesUnit(col);
-    JetPlot.linePlot(area, { title: col.replace(/_/g, " "), xLabel: "time [s]", yLabel: `${col.replace(/_/g, " ")}${unit ? ` [${unit}]` : ""}`,
+    JetPlot.linePlot(area, { title: col.replace(/_/g, " "), xLabel: "time", xUnit: "s", yLabel: col.replace(/_/g, " "), yUnit: unit,
       series: [{ name: col, x: ts.data.time, y: ts.data[col] }] });
   };
   sel.addEventListener("change", () => draw(sel.value));
@@ -734,7 +735,7 @@ async function renderResults(box, job) {
     const ts = parseCSV(await tsR.text());
     const probes = ts.cols.filter((c) => /pressure/.test(c) && c !== "impact_pressure");
     pBox.append(plotBox(ts, ["impact_pressure", "kinetic_energy", ...probes], job.spec.dimension));
-    if (probes.length > 1) JetPlot.linePlot(pBox, { title: "Probe pressures", xLabel: "time [s]", yLabel: "pressure [Pa]", legend: true,
+    if (probes.length > 1) JetPlot.linePlot(pBox, { title: "Probe pressures", xLabel: "time", xUnit: "s", yLabel: "pressure", yUnit: "Pa",
       series: probes.map((c) => ({ name: c, x: ts.data.time, y: ts.data[c] })) });
   } else pBox.append(h("p", { class: "help" }, "No time series for this job."));
   const cBox = h("div", { id: "crater" });
@@ -746,8 +747,8 @@ async function renderResults(box, job) {
   }
   if (profile) {
     cBox.append(h("h3", {}, "Crater profile"));
-    JetPlot.linePlot(cBox, { title: "Crater depth below the surface vs distance from the jet axis", xLabel: "radius [mm]", yLabel: "depth [mm]",
-      series: [{ name: "crater", x: profile.r.map((v) => v * 1e3), y: profile.d.map((v) => -Math.abs(v) * 1e3) }] });
+    JetPlot.linePlot(cBox, { title: "Crater depth below the surface vs distance from the jet axis", xLabel: "radius", xUnit: "m", yLabel: "depth", yUnit: "m",
+      series: [{ name: "crater", x: profile.r, y: profile.d.map((v) => -Math.abs(v)) }] });
   } else if (job.scenario === "waterjet") cBox.append(h("h3", {}, "Crater profile"), h("p", { class: "help" }, "This service does not serve the crater profile; the crater numbers are in the metrics table."));
   const iBox = h("div", { id: "images" }, h("h3", {}, "Images"));
   const all = imagesR.ok ? (await imagesR.json()).items : [];
@@ -907,12 +908,12 @@ async function sweepView(main, id) {
   const done = points.filter((p) => TERMINAL.has(p.state)).length;
   const area = h("div", { id: "sweep-plot" }), table = h("div");
   const pUnit = paramUnit(param, sweep.points?.[0]?.scenario || points[0]?.job?.scenario);
-  const pLabel = param + (pUnit ? ` [${pUnit}]` : "");
+  const pLabel = param + (pUnit ? ` [${pUnit}]` : "");  // the table's header; the plot picks a readable unit
   const draw = () => {
     const k = metricSel.value, unit = metricUnit(k.split(".").pop());
     const ok = points.filter((p) => p.flat[k] !== undefined).sort((a, b) => a.value - b.value);
     area.replaceChildren();
-    if (ok.length) JetPlot.linePlot(area, { title: `${k} vs ${param}`, xLabel: pLabel, yLabel: k + (unit ? ` [${unit}]` : ""), markers: true,
+    if (ok.length) JetPlot.linePlot(area, { title: `${k} vs ${param}`, xLabel: param, xUnit: pUnit, yLabel: k, yUnit: unit, markers: true,
       series: [{ name: k, x: ok.map((p) => p.value), y: ok.map((p) => p.flat[k]) }] });
     else area.append(h("p", { class: "help" }, "No finished points yet."));
     table.replaceChildren(h("table", { class: "jobs sweep-table" }, h("thead", {}, h("tr", {}, h("th", {}, pLabel), h("th", {}, "State"), h("th", {}, k + (unit ? ` [${unit}]` : "")), h("th", {}, "Job"))),

@@ -71,7 +71,7 @@ function comparePlot(runs) {
   const draw = () => {
     const unit = seriesUnit(sel.value);
     area.replaceChildren();
-    JetPlot.linePlot(area, { title: sel.value.replace(/_/g, " "), xLabel: "time [s]", yLabel: sel.value.replace(/_/g, " ") + (unit ? ` [${unit}]` : ""),
+    JetPlot.linePlot(area, { title: sel.value.replace(/_/g, " "), xLabel: "time", xUnit: "s", yLabel: sel.value.replace(/_/g, " "), yUnit: unit,
       series: withTs.map((r) => ({ name: r.job.title || r.id, x: r.ts.data.time, y: r.ts.data[sel.value] })) });
   };
   sel.addEventListener("change", draw);

@@ -26,9 +26,20 @@
     return [pts.map((p) => p[0]), pts.map((p) => p[1])];
   }
 
-  /* linePlot(container, {title, xLabel, yLabel, series: [{name, x: [], y: []}], markers}) -> the <figure>;
+  /* The data of `series` on `axis` ("x" or "y") rescaled to the readable unit of SI unit `si` (units.js),
+     and the axis label with that unit. */
+  function scaled(series, axis, si, label) {
+    const f = readableFactor(si, series.flatMap((s) => s[axis]));
+    return { f, label: `${label || ""}${si ? ` [${unitName(si, f)}]` : ""}` };
+  }
+
+  /* linePlot(container, {title, xLabel, xUnit, yLabel, yUnit, series: [{name, x: [], y: []}], markers}) ->
+     the <figure>; values are SI in xUnit/yUnit and drawn in the readable unit (40 µs, 30 MPa).
      figure.uplot is the chart and figure.dataset.points the number of points of the first series. */
-  function linePlot(container, opt) {
+  function linePlot(container, options) {
+    const sx = scaled(options.series, "x", options.xUnit, options.xLabel), sy = scaled(options.series, "y", options.yUnit, options.yLabel);
+    const opt = Object.assign({}, options, { xLabel: sx.label, yLabel: sy.label,
+      series: options.series.map((s) => ({ name: s.name, x: s.x.map((v) => v / sx.f), y: s.y.map((v) => v / sy.f) })) });
     const fig = document.createElement("figure");
     fig.className = "plot";
     fig.setAttribute("role", "img");

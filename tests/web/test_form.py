@@ -45,13 +45,16 @@ def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(pa
     assert (criterion.input_value(), threshold.input_value()) == ("critical_strain", "0.06")  # kimachi_sandstone's
     assert form.locator("select[data-unit-for='failure.threshold']").count() == 0            # a strain has no unit
     assert form_spec(page)["failure"] == {"criterion": "critical_strain", "threshold": 0.06}
-    # the threshold's unit follows the criterion, and its value keeps its meaning in SI
+    # the threshold's unit follows the criterion; a value of another quantity is cleared, not converted
     criterion.select_option("max_principal_stress")
     assert unit_of(form, "failure.threshold") == "Pa"
     fill_in(form, "failure.threshold", "2", unit="MPa")
     assert form_spec(page)["failure"] == {"criterion": "max_principal_stress", "threshold": 2e6}
-    criterion.select_option("travel_distance")
+    criterion.select_option("travel_distance")                    # another quantity: the stress is cleared
     assert form.locator("select[data-unit-for='failure.threshold'] option").all_inner_texts() == ["µm", "mm", "m"]
+    assert threshold.input_value() == ""
+    fill_in(form, "failure.threshold", "0.5", unit="mm")
+    assert form_spec(page)["failure"] == {"criterion": "travel_distance", "threshold": 5e-4}
     page.shot("failure-from-preset")
     group.locator("input.group-toggle").uncheck()
     assert form_spec(page)["failure"] is None                                                 # back to the preset's

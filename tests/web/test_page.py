@@ -43,7 +43,7 @@ def test_submit_tiny_example_watch_it_and_read_the_results(page, api: httpx.Clie
     # a plot is drawn (uPlot): a line of many points and labelled axes
     plot = page.locator("#plots figure.plot").first
     assert int(plot.get_attribute("data-points")) > 3
-    assert "time [s]" in plot.inner_text()
+    assert "time [ms]" in plot.inner_text()                    # 0.05 s of simulated time, in ms
     # an image is shown (decoded, not a broken icon), when the service renders them
     images = api.get(f"/v1/jobs/{job_id}/images").json()["items"]
     if images:
