@@ -231,6 +231,7 @@ function fieldRow(name, path, c, isRequired) {
     : measured ? h("div", { class: "input-row" }, input, input.unitHost) : input;
   const row = h("div", { class: "field kind-" + c.kind, "data-field": path }, label, control, help, err);
   if (input.dataset.preset) row.append(presetInfo(input));
+  if (path === "materials" && state.presets) row.append(presetPicker(input));
   return row;
 }
 
@@ -473,7 +474,10 @@ function buildJobForm(box, { onSubmitted, submitLabel = "Submit job", onSpec } =
     harmoniseUnits(form);
     const redraw = () => {
       const { spec } = readForm(form);
-      sketch?.replaceChildren(geometrySketch(spec), h("figcaption", { class: "help" }, "Preview of the bodies and walls (x across, z up)."));
+      if (sketch) {
+        sketch.replaceChildren(geometrySketch(spec), h("figcaption", { class: "help" }, "Preview of the bodies and walls (x across, z up)."));
+        offerMaterials(form, spec);
+      }
       showEstimate(estimate, spec);
     };
     form.addEventListener("input", redraw);

@@ -1,7 +1,8 @@
 /* Editors for the geometry of custom scenarios. listEditor: an array of objects (bodies, walls, probes...)
    as one card per item, with the item's kind (box, cylinder, tank) chosen by a button, its fields built like
    the rest of the form, and remove buttons; the inputs carry indexed paths (bodies.0.lower), so readForm and
-   the API's 422 field paths address them. geometrySketch: an x-z drawing of the bodies and walls. */
+   the API's 422 field paths address them. presetPicker: adds a named preset to the materials JSON.
+   geometrySketch: an x-z drawing of the bodies and walls. */
 "use strict";
 
 /* The fieldset editing array property `name` whose items are `c.s.items` (one object schema or a oneOf). */
@@ -40,6 +41,32 @@ function listEditor(name, path, c, root) {
 
 /* "AbsorbingLayer" -> "absorbing layer". */
 function titleWords(title) { return title.replace(/([a-z])([A-Z])/g, "$1 $2").toLowerCase(); }
+
+/* A select under the materials JSON box that adds the chosen preset (from /v1/presets) under its own name,
+   so a custom scenario gets a rock without typing its parameters; the box's JSON stays editable. */
+function presetPicker(textarea) {
+  const sel = h("select", { class: "preset-picker", "aria-label": "add a preset material" },
+    h("option", { value: "" }, "Add a preset material…"), state.presets.map((p) => h("option", { value: p.name }, `${p.name} (${p.model})`)));
+  sel.addEventListener("change", () => {
+    const preset = state.presets.find((p) => p.name === sel.value);
+    sel.value = "";
+    if (!preset) return;
+    let current;
+    try { current = textarea.value.trim() ? JSON.parse(textarea.value) : { water: { model: "fluid" } }; } catch { return; }
+    textarea.value = JSON.stringify(Object.assign(current, { [preset.name]: preset.parameters }), null, 1);
+    textarea.dispatchEvent(new Event("input", { bubbles: true }));
+  });
+  return h("div", { class: "row" }, sel, h("span", { class: "help" }, "blank: water only"));
+}
+
+/* Offer the materials of `spec` (water when it names none) to every body's material field. */
+function offerMaterials(form, spec) {
+  let list = form.querySelector("datalist#material-names");
+  if (!list) { list = h("datalist", { id: "material-names" }); form.append(list); }
+  const names = Object.keys(spec.materials || { water: null });
+  list.replaceChildren(...names.map((n) => h("option", { value: n })));
+  form.querySelectorAll("input[data-path$='.material']").forEach((i) => i.setAttribute("list", "material-names"));
+}
 
 function getPath(obj, path) {
   return path.split(".").reduce((o, k) => (o == null ? undefined : o[k]), obj);

@@ -106,6 +106,13 @@ def test_the_geometry_editor_edits_bodies_and_walls_with_a_sketch(page):
     assert [b["shape"] for b in spec["bodies"]] == ["cylinder"] and spec["bodies"][0]["radius"] == 0.02
     assert form.locator("[data-path='bodies.0.radius']").input_value() == "20"                # renumbered
     assert form.locator("textarea[data-path='bodies'], textarea[data-path='walls']").count() == 0
+    # a rock preset added to the materials, then used by the body: drawn as a solid
+    form.locator("select.preset-picker").select_option("kimachi_sandstone")
+    materials = form_spec(page)["materials"]
+    assert set(materials) == {"water", "kimachi_sandstone"} and materials["kimachi_sandstone"]["model"] == "elastic"
+    assert "kimachi_sandstone" in page.locator("datalist#material-names").inner_html()
+    form.locator("[data-path='bodies.0.material']").fill("kimachi_sandstone")
+    assert sketch.locator("circle[data-kind='body']").get_attribute("fill") == "#b08856"
 
 
 def test_on_a_phone_the_job_list_comes_before_the_form(page, api: httpx.Client, tiny_spec):
