@@ -224,7 +224,8 @@ function fieldRow(name, path, c, isRequired) {
   const limits = bounds.map(([k, op]) => `${op} ${s[k]}`);
   const limitUnit = unit && bounds.some(([k]) => s[k] !== 0) ? " " + unit : "";
   const label = h("label", { for: id }, fieldLabel(name), isRequired ? h("abbr", { title: "required", class: "req" }, " *") : null);
-  const help = h("div", { class: "help", id: id + "-help" }, plainHelp(s.description),
+  const about = measured && unit ? plainHelp(s.description).replace(` [${unit}]`, "") : plainHelp(s.description);  // the unit sits beside the input
+  const help = h("div", { class: "help", id: id + "-help" }, about,
     limits.length ? h("span", { class: "limits" }, ` Allowed: ${limits.join(", ")}${limitUnit}.`) : null);
   const err = h("div", { class: "field-error", id: id + "-err", role: "alert", "aria-live": "polite" });
   const control = c.kind === "boolean" ? h("div", {}, input, " ", h("span", { class: "help" }, "on / off"))
@@ -814,8 +815,7 @@ async function sweepsView(main) {
     const form = ctl.getForm();
     const prev = paramSel.value;
     paramSel.replaceChildren(...numericPaths(form).map((p) => {
-      const input = form.querySelector(`[data-path="${p}"]`);
-      const unit = unitOf(input.closest(".field").querySelector(".help")?.textContent);
+      const unit = form.querySelector(`[data-path="${p}"]`).dataset.si;
       return h("option", { value: p }, p + (unit ? ` [${unit}]` : ""));
     }));
     if ([...paramSel.options].some((o) => o.value === prev)) paramSel.value = prev;

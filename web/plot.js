@@ -67,7 +67,13 @@
     fig.dataset.points = String(tables[0][0].length);
     fig.append(Object.assign(document.createElement("figcaption"), { className: "help",
       textContent: "Hover for values; drag across the plot to zoom in, double-click to zoom out." }));
-    new ResizeObserver(() => { if (fig.clientWidth) chart.setSize({ width: Math.min(fig.clientWidth, 900), height: HEIGHT }); }).observe(fig);
+    let shown = false;   // the figure is often built before it is put on the page
+    const resize = new ResizeObserver(() => {
+      if (fig.isConnected) shown = true;
+      else if (shown) { resize.disconnect(); chart.destroy(); return; }   // taken off the page by a redraw
+      if (fig.clientWidth) chart.setSize({ width: Math.min(fig.clientWidth, 900), height: HEIGHT });
+    });
+    resize.observe(fig);
     return fig;
   }
 
