@@ -1,6 +1,7 @@
 """The job form in a real headless Chromium against the real service: values shown in readable units and
 sent in SI; ticking "failure" fills the rock preset's criterion; a double click queues one job; labels and
-help without Python or CLI wording; the bodies-and-walls editor with its sketch; the job list first on a phone."""
+help without Python or CLI wording; the bodies-and-walls editor with its sketch; the job list first on a
+phone."""
 from __future__ import annotations
 
 import httpx
@@ -17,8 +18,8 @@ def test_units_show_readable_numbers_and_the_form_sends_si(page):
     form = open_form(page, scenario="waterjet")
     end_time = form.locator("[data-path='end_time']")
     assert (end_time.input_value(), unit_of(form, "end_time")) == ("40", "µs")          # 4e-5 s
-    assert (form.locator("[data-path='driving_pressure']").input_value(), unit_of(form, "driving_pressure")) == ("30", "MPa")
-    assert (form.locator("[data-path='nozzle_diameter']").input_value(), unit_of(form, "nozzle_diameter")) == ("1", "mm")
+    for path, shown in (("driving_pressure", ("30", "MPa")), ("nozzle_diameter", ("1", "mm"))):
+        assert (form.locator(f"[data-path='{path}']").input_value(), unit_of(form, path)) == shown
     spec = form_spec(page)
     assert (spec["end_time"], spec["driving_pressure"], spec["nozzle_diameter"]) == (4e-5, 3e7, 1e-3)
     # switching the unit re-expresses the same time; typing is in the chosen unit
@@ -41,9 +42,10 @@ def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(pa
     assert "the preset's" in group.locator(":scope > label").inner_text()
     assert "None" not in group.inner_text()
     group.locator("input.group-toggle").check()
-    criterion, threshold = form.locator("[data-path='failure.criterion']"), form.locator("[data-path='failure.threshold']")
-    assert (criterion.input_value(), threshold.input_value()) == ("critical_strain", "0.06")  # kimachi_sandstone's
-    assert form.locator("select[data-unit-for='failure.threshold']").count() == 0            # a strain has no unit
+    criterion = form.locator("[data-path='failure.criterion']")
+    threshold = form.locator("[data-path='failure.threshold']")
+    assert (criterion.input_value(), threshold.input_value()) == ("critical_strain", "0.06")  # the preset's
+    assert form.locator("select[data-unit-for='failure.threshold']").count() == 0  # a strain has no unit
     assert form_spec(page)["failure"] == {"criterion": "critical_strain", "threshold": 0.06}
     # the threshold's unit follows the criterion; a value of another quantity is cleared, not converted
     criterion.select_option("max_principal_stress")
@@ -51,13 +53,14 @@ def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(pa
     fill_in(form, "failure.threshold", "2", unit="MPa")
     assert form_spec(page)["failure"] == {"criterion": "max_principal_stress", "threshold": 2e6}
     criterion.select_option("travel_distance")                    # another quantity: the stress is cleared
-    assert form.locator("select[data-unit-for='failure.threshold'] option").all_inner_texts() == ["µm", "mm", "m"]
+    units = form.locator("select[data-unit-for='failure.threshold'] option").all_inner_texts()
+    assert units == ["µm", "mm", "m"]
     assert threshold.input_value() == ""
     fill_in(form, "failure.threshold", "0.5", unit="mm")
     assert form_spec(page)["failure"] == {"criterion": "travel_distance", "threshold": 5e-4}
     page.shot("failure-from-preset")
     group.locator("input.group-toggle").uncheck()
-    assert form_spec(page)["failure"] is None                                                 # back to the preset's
+    assert form_spec(page)["failure"] is None  # back to the preset's
 
 
 def test_a_double_click_on_submit_queues_one_job_in_si(page, api: httpx.Client):
@@ -66,7 +69,7 @@ def test_a_double_click_on_submit_queues_one_job_in_si(page, api: httpx.Client):
     form.locator("[data-path='title']").fill("double click")
     page.dblclick("#submit-job")
     page.wait_for_selector(".submit-status a")
-    page.wait_for_timeout(2500)                        # past the button's cool-down: a late second click lands
+    page.wait_for_timeout(2500)  # past the button's cool-down, where a late second click would land
     page.click("#submit-job", trial=True)              # the button is enabled again (trial: no click)
     new = [j for j in api.get("/v1/jobs").json()["items"] if j["id"] not in before]
     assert len(new) == 1, [j["title"] for j in new]
@@ -93,7 +96,7 @@ def test_the_geometry_editor_edits_bodies_and_walls_with_a_sketch(page):
     assert form.locator("[data-path='bodies.0.upper']").input_value() == "200, 100"          # mm
     sketch = form.locator("#geometry-sketch svg")
     assert sketch.locator("rect[data-kind='body']").count() == 1
-    assert sketch.locator("rect[data-kind='wall']").count() == 3                              # tank: floor, 2 sides
+    assert sketch.locator("rect[data-kind='wall']").count() == 3  # the tank: floor and two sides
     bodies.locator("button[data-add='cylinder']").click()
     fill_in(form, "bodies.1.center", "100, 150", unit="mm")
     fill_in(form, "bodies.1.radius", "20", unit="mm")
@@ -109,7 +112,8 @@ def test_the_geometry_editor_edits_bodies_and_walls_with_a_sketch(page):
     # a rock preset added to the materials, then used by the body: drawn as a solid
     form.locator("select.preset-picker").select_option("kimachi_sandstone")
     materials = form_spec(page)["materials"]
-    assert set(materials) == {"water", "kimachi_sandstone"} and materials["kimachi_sandstone"]["model"] == "elastic"
+    assert set(materials) == {"water", "kimachi_sandstone"}
+    assert materials["kimachi_sandstone"]["model"] == "elastic"
     assert "kimachi_sandstone" in page.locator("datalist#material-names").inner_html()
     form.locator("[data-path='bodies.0.material']").fill("kimachi_sandstone")
     assert sketch.locator("circle[data-kind='body']").get_attribute("fill") == "#b08856"

@@ -22,10 +22,10 @@ ANIMATION = "animation.gif"
 def two_jobs(api: httpx.Client) -> list[dict]:
     """Two finished tiny tanks, 30 and 50 ms long."""
     tiny = read_spec_file(example_path("tiny_tank_2d"))
-    ids = [api.post("/v1/jobs", json=apply_overrides(tiny, [f"end_time={t}", f"title=tank {t} s"])).json()["id"]
-           for t in (0.03, 0.05)]
-    done = lambda: all(api.get(f"/v1/jobs/{i}").json()["state"] == "succeeded" for i in ids)  # noqa: E731
-    poll(done, JOB_S / 1000, "the two tiny jobs", interval=0.5)
+    specs = [apply_overrides(tiny, [f"end_time={t}", f"title=tank {t} s"]) for t in (0.03, 0.05)]
+    ids = [api.post("/v1/jobs", json=spec).json()["id"] for spec in specs]
+    poll(lambda: all(api.get(f"/v1/jobs/{i}").json()["state"] == "succeeded" for i in ids), JOB_S / 1000,
+         "the two tiny jobs", interval=0.5)
     return [api.get(f"/v1/jobs/{i}").json() for i in ids]
 
 
@@ -45,15 +45,15 @@ def test_compare_two_jobs_side_by_side(page, two_jobs: list[dict]):
     assert b > a and "differs" in steps.get_attribute("class")
     # one plot with a series per job, and each image of both jobs next to each other (decoded)
     plot = page.locator("#compare-plot figure.plot")
-    assert page.evaluate("document.querySelector('#compare-plot figure.plot').uplot.series.length") == 3  # x + 2 jobs
+    series = page.evaluate("document.querySelector('#compare-plot figure.plot').uplot.series.length")
+    assert series == 3  # x and the two jobs
     assert "tank 0.03 s" in plot.inner_text() and "tank 0.05 s" in plot.inner_text()
     rows = page.locator("#compare-images .compare-row")
     assert rows.count() >= 1
     assert rows.first.locator("img").count() == 2
     rows.first.scroll_into_view_if_needed()
-    page.wait_for_function("[...document.querySelectorAll('#compare-images .compare-row')][0]"
-                           ".querySelectorAll('img').length === 2 && [...document.querySelectorAll('#compare-images img')]"
-                           ".slice(0, 2).every(i => i.complete && i.naturalWidth > 0)")
+    page.wait_for_function("[...document.querySelector('#compare-images .compare-row')"
+                           ".querySelectorAll('img')].every(i => i.complete && i.naturalWidth > 0)")
     page.shot("compare")
 
 
@@ -72,7 +72,8 @@ def serve_animation(page, job_id: str, path) -> None:
         resp = route.fetch()
         body = resp.json()
         if not any(i["name"] == ANIMATION for i in body["items"]):
-            body["items"].append({"name": ANIMATION, "url": f"{url}/{ANIMATION}", "bytes": path.stat().st_size})
+            body["items"].append({"name": ANIMATION, "url": f"{url}/{ANIMATION}",
+                                  "bytes": path.stat().st_size})
         route.fulfill(response=resp, body=json.dumps(body))
 
     def gif(route):
@@ -86,7 +87,8 @@ def serve_animation(page, job_id: str, path) -> None:
     page.route(f"**{url}/{ANIMATION}", gif)
 
 
-def test_the_job_page_shows_the_animation_and_plots_answer_hover_and_zoom(page, two_jobs, web_settings: Settings):
+def test_the_job_page_shows_the_animation_and_plots_answer_hover_and_zoom(page, two_jobs,
+                                                                          web_settings: Settings):
     job = two_jobs[1]
     gif = web_settings.jobs_dir / job["id"] / "images" / ANIMATION
     write_animation(gif)
@@ -95,8 +97,9 @@ def test_the_job_page_shows_the_animation_and_plots_answer_hover_and_zoom(page, 
     img = page.locator("#animation img")
     img.wait_for()
     assert img.get_attribute("src").endswith(f"/images/{ANIMATION}")
-    page.wait_for_function("(i => i.complete && i.naturalWidth === 120)(document.querySelector('#animation img'))")
-    assert page.locator(f"#images .gallery img[src$='{ANIMATION}']").count() == 0   # not repeated in the gallery
+    page.wait_for_function("(i => i.complete && i.naturalWidth === 120)"
+                           "(document.querySelector('#animation img'))")
+    assert page.locator(f"#images .gallery img[src$='{ANIMATION}']").count() == 0  # not again in the gallery
     # hover: the legend shows the value under the cursor; drag: zoom in on x; double-click: back out
     page.wait_for_selector("#plots figure.plot .u-over")
     over = page.locator("#plots figure.plot .u-over").first
