@@ -1,4 +1,4 @@
-"""The `jetsph` command line: run, schema, examples, presets, bench; serve and worker forward to the
+"""The `jetsph` command line: run, schema, examples, presets, bench, warmup; serve and worker forward to the
 service and job packages (imported only for those commands, so the engine never imports FastAPI)."""
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ FORWARDED = {"serve": "service.cli", "worker": "jobs.cli", "sweep": "jobs.sweep_
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="jetsph", description="SPH simulator of rock breaking by water jets.")
+    parser.add_argument("--version", action="version", version=f"jetsph {_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run a scenario spec (TOML or JSON)")
     run.add_argument("spec", nargs="?", type=Path, help="spec file (omit with --resume)")
@@ -27,7 +28,9 @@ def _parser() -> argparse.ArgumentParser:
     ex = sub.add_parser("examples", help="list shipped examples, or write one")
     ex.add_argument("name", nargs="?")
     ex.add_argument("--write", type=Path, metavar="FILE")
-    sub.add_parser("presets", help="print the material presets with their sources")
+    presets = sub.add_parser("presets", help="print the material presets with their sources (a table)")
+    presets.add_argument("--json", action="store_true", help="the presets as JSON instead")
+    sub.add_parser("warmup", help="compile the Numba kernels once (about a minute) so later runs start at once")
     bench = sub.add_parser("bench", help="measure particle-steps per second and memory")
     bench.add_argument("--json", action="store_true", help="one JSON object per case and thread count")
     bench.add_argument("--case", action="append", help="dam_break_3d and/or block_1m (default both)")
@@ -36,6 +39,27 @@ def _parser() -> argparse.ArgumentParser:
     for name in FORWARDED:
         sub.add_parser(name, help=f"{name} (see jetsph {name} --help)", add_help=False)
     return parser
+
+
+def _version() -> str:
+    from importlib import metadata
+
+    try:
+        return metadata.version("jetsph")
+    except metadata.PackageNotFoundError:
+        return "dev"
+
+
+def _presets_table(presets: list[dict]) -> str:
+    """The presets as text: a heading per preset, then one line per parameter with its value and source."""
+    lines = []
+    for p in presets:
+        lines += [f"{p['name']} ({p['model']}): {p['description']}"]
+        rows = [(k, json.dumps(v, ensure_ascii=False) if isinstance(v, dict) else str(v), p["sources"].get(k, ""))
+                for k, v in p["parameters"].items() if k != "model"]
+        width = [max(len(r[i]) for r in rows) for i in (0, 1)]
+        lines += [f"  {k:<{width[0]}}  {v:<{width[1]}}  {src}".rstrip() for k, v, src in rows] + [""]
+    return "\n".join(lines).rstrip() + "\n"
 
 
 def _invalid(message: str) -> int:
@@ -71,7 +95,11 @@ class _Reporter:
             self.bar = tqdm(total=100, unit="%", desc="simulating", file=sys.stderr)
 
     def __call__(self, p) -> None:
+        if p.phase == "compiling":
+            self._compiling()
+            return
         if self.bar is not None:
+            self.bar.set_description("simulating")
             self.bar.n = round(100 * p.fraction, 1)
             self.bar.set_postfix(t=f"{p.time:.4g} s", step=p.step)
             self.bar.refresh()
@@ -79,6 +107,14 @@ class _Reporter:
             self.last_logged = p.wall_s
             print(f"t = {p.time:.6g} s ({100 * p.fraction:.1f} %), step {p.step}, wall {p.wall_s:.1f} s",
                   file=sys.stderr, flush=True)
+
+    def _compiling(self) -> None:
+        message = "compiling kernels (first run only, about a minute; `jetsph warmup` does it ahead)"
+        if self.bar is not None:
+            self.bar.set_description("compiling kernels")
+            self.bar.refresh()
+        else:
+            print(message, file=sys.stderr, flush=True)
 
     def close(self) -> None:
         if self.bar is not None:
@@ -148,8 +184,12 @@ def main(argv: list[str] | None = None) -> int:
         return _examples(args)
     if args.command == "presets":
         from engine.spec.presets import catalogue
-        print(json.dumps(catalogue(), indent=2))
+        print(json.dumps(catalogue(), indent=2, ensure_ascii=False) if args.json else _presets_table(catalogue()),
+              end="\n" if args.json else "")
         return 0
+    if args.command == "warmup":
+        from engine.warmup import main as warmup
+        return warmup()
     if args.command == "bench":
         from engine.bench import run_bench
         return run_bench(cases=args.case, steps=args.steps, threads=args.threads, as_json=args.json)

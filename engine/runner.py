@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import resource
 import time as wallclock
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Callable
 
@@ -19,6 +19,7 @@ from engine import errors
 from engine._jit import thread_count
 from engine.analysis.metrics import scenario_metrics
 from engine.analysis.stress import stress_invariants
+from engine.compiling import CompileWatch
 from engine.integrate.simulation import Simulation
 from engine.io.files import read_csv_rows, write_csv, write_json
 from engine.io.vtkhdf import VTKHDFWriter
@@ -38,6 +39,7 @@ class Progress:
     time: float  # simulated time [s]
     step: int  # time steps taken
     wall_s: float  # wall time since start [s]
+    phase: str = "stepping"  # "compiling" while Numba compiles kernels (time and step then stand still)
 
 
 @dataclass(frozen=True)
@@ -105,10 +107,29 @@ class _Outputs:
 def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallback | None = None,
                  should_stop: StopCallback | None = None, resume: bool = False,
                  render: bool = False) -> RunResult:
-    """Simulate `spec` into `out_dir`; never raises for instability (status "unstable" instead)."""
-    out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
+    """Simulate `spec` into `out_dir`; never raises for instability (status "unstable" instead).
+    Progress reports phase "compiling" while Numba compiles kernels; metrics.json's run.compile_s is that
+    time, and particle_steps_per_s counts the rest (stepping and writing) only."""
     started = wallclock.perf_counter()
+    last = Progress(fraction=0.0, time=0.0, step=0, wall_s=0.0)
+
+    def emit(p: Progress) -> None:
+        nonlocal last
+        last = p
+        if progress is not None:
+            progress(p)
+
+    def on_compile(compiling: bool) -> None:
+        emit(replace(last, wall_s=wallclock.perf_counter() - started,
+                     phase="compiling" if compiling else "stepping"))
+
+    with CompileWatch(on_compile) as watch:
+        return _simulate(spec, Path(out_dir), started, watch, emit, should_stop, resume, render)
+
+
+def _simulate(spec: ScenarioBase, out_dir: Path, started: float, watch: CompileWatch,
+              emit: ProgressCallback, should_stop: StopCallback | None, resume: bool, render: bool) -> RunResult:
+    out_dir.mkdir(parents=True, exist_ok=True)
     write_json(out_dir / "spec.json", spec.model_dump(mode="json"))
     state = build(spec)
     sim = Simulation(state)
@@ -121,9 +142,8 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
     status, reason = "done", ""
 
     def report() -> None:
-        if progress is not None:
-            progress(Progress(fraction=min(sim.time / spec.end_time, 1.0), time=sim.time, step=sim.steps,
-                              wall_s=wallclock.perf_counter() - started))
+        emit(Progress(fraction=min(sim.time / spec.end_time, 1.0), time=sim.time, step=sim.steps,
+                      wall_s=wallclock.perf_counter() - started))
 
     try:
         sim.initialise()
@@ -149,12 +169,14 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
         outputs.flush_rows()
         outputs.close()
     wall = wallclock.perf_counter() - started
+    stepping = wall - watch.compile_s
     metrics = {
         "run": {
             "status": status, "reason": reason, "exit_code": RunResult(status, reason, {}, out_dir).exit_code,
             "particles": state.n, "outflow_particles": int((sim.field("kind") == OUTFLOW).sum()),
             "steps": sim.steps, "simulated_time_s": sim.time, "wall_time_s": wall,
-            "particle_steps_per_s": state.n * sim.steps / wall if wall > 0 else 0.0,
+            "compile_s": watch.compile_s,
+            "particle_steps_per_s": state.n * sim.steps / stepping if stepping > 0 else 0.0,
             "pair_interactions": sim.pairs, "peak_rss_mb": peak_memory_mb(),
             "binding_dt_limit": sim.binding_limit, "last_dt_s": float(sim.clock[1]),
             "threads": thread_count(),

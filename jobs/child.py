@@ -5,6 +5,13 @@ It dies with its parent: the kernel sends SIGKILL when the supervisor's thread t
 (Linux prctl PR_SET_PDEATHSIG), and a watchdog covers other systems. SIGTERM asks the run to stop.
 It holds an exclusive lock on the job folder while it runs, so an attempt started after a stalled
 worker lost its lease waits for the stale attempt to end instead of writing the same files at once.
+A SIGTERM during start-up ends it cleanly at once, as interrupted: before the run has started (imports,
+the folder lock) nothing was written, so it just exits; while Numba compiles (a minute, with no stop
+check in between) it interrupts the compilation, and the engine closes what it wrote as for Ctrl-C.
+
+An engine exception is reported to the user as its type and message only (job error and log.txt); the
+traceback, with server paths, is for the operator: it goes to TRACEBACK, a file of the job folder the API
+does not serve, and the supervisor copies it into the service log.
 """
 from __future__ import annotations
 
@@ -26,6 +33,7 @@ from jobs.local import PARENT_PID_ENV, progress_message, result_message
 _PR_SET_PDEATHSIG = 1
 _REPORT_EVERY_S = 0.2  # progress lines at most this often [s]
 LOCK = ".attempt.lock"
+TRACEBACK = ".traceback.txt"
 
 
 def _die_with_parent() -> None:
@@ -58,36 +66,70 @@ def main() -> int:
     _die_with_parent()
     channel = os.fdopen(os.dup(1), "w", buffering=1)
     os.dup2(2, 1)  # anything the engine prints goes to the log, not the message channel
-    task = json.loads(sys.stdin.read())
-    _lock_folder(Path(task["out_dir"]))
     stop = threading.Event()
-    signal.signal(signal.SIGTERM, lambda *_: stop.set())
+    started = threading.Event()
+    phase = "starting"
+
+    def on_term(*_: object) -> None:
+        if not started.is_set():  # still starting: nothing written, nothing to keep
+            channel.write(result_message(Outcome("interrupted", "stopped during start-up")) + "\n")
+            channel.flush()
+            os._exit(0)
+        stop.set()
+        if phase == "compiling":  # no stop check until the kernels are compiled: interrupt the compiler
+            raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, on_term)
+    task = json.loads(sys.stdin.read())
+    out_dir = Path(task["out_dir"])
+    _lock_folder(out_dir)
     last = 0.0
 
     def report(p: Any) -> None:  # an engine.runner.Progress
-        nonlocal last
+        nonlocal last, phase
+        phase = p.phase
         now = time.monotonic()
-        if now - last >= _REPORT_EVERY_S or p.fraction >= 1.0:
+        if now - last >= _REPORT_EVERY_S or p.fraction >= 1.0 or p.phase != "stepping":
             last = now
-            channel.write(progress_message(Progress(p.fraction, p.time, p.step, p.wall_s)) + "\n")
+            channel.write(progress_message(Progress(p.fraction, p.time, p.step, p.wall_s, p.phase)) + "\n")
 
+    report(Progress(0.0, 0.0, 0, 0.0, "starting"))
     try:
         from engine.errors import SimulationError
         from engine.runner import run_scenario
         from engine.spec import parse_spec
 
+        spec = parse_spec(task["spec"])
+        started.set()
         try:
-            result = run_scenario(parse_spec(task["spec"]), Path(task["out_dir"]), progress=report,
-                                  should_stop=stop.is_set, resume=task["resume"], render=task["render"])
+            result = run_scenario(spec, out_dir, progress=report, should_stop=stop.is_set,
+                                  resume=task["resume"], render=task["render"])
             outcome = Outcome(result.status, result.reason)
         except SimulationError as err:
             outcome = Outcome("unstable", str(err))
+    except KeyboardInterrupt:  # SIGTERM while compiling outside the engine's own handling
+        outcome = Outcome("interrupted", "stopped while compiling")
     except Exception as err:  # noqa: BLE001 - any engine error is reported (and not retried)
-        traceback.print_exc()
-        outcome = Outcome("error", f"{type(err).__name__}: {err}")
+        (out_dir / TRACEBACK).write_text(traceback.format_exc())
+        print(f"engine error: {type(err).__name__} (traceback for the operator in {TRACEBACK})", flush=True)
+        outcome = Outcome("error", user_message(err, out_dir))
     channel.write(result_message(outcome) + "\n")
     channel.flush()
     return 0
+
+
+def user_message(err: Exception, out_dir: Path) -> str:
+    """The error as a user sees it: type and message, a validation error as one sentence per field,
+    without server paths (the job folder and the source tree become relative names)."""
+    from engine.spec import ValidationError, format_validation_error
+
+    if isinstance(err, ValidationError):
+        text = " ".join(f"{e['field']}: {e['reason']}." for e in format_validation_error(err))
+    else:
+        text = f"{type(err).__name__}: {err}"
+    for root, name in ((str(out_dir), "."), (str(Path(__file__).resolve().parent.parent), "<jetsph>")):
+        text = text.replace(root, name)
+    return " ".join(text.split())
 
 
 if __name__ == "__main__":

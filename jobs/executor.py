@@ -31,6 +31,7 @@ class Progress:
     time: float  # simulated time [s]
     step: int  # time steps [-]
     wall_s: float  # wall time of the attempt [s]
+    phase: str = "stepping"  # starting (process start-up), compiling (Numba kernels), stepping
 
 
 @dataclass(frozen=True)

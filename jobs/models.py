@@ -56,6 +56,7 @@ class Job:
     sim_time: float  # simulated time reached [s]
     step: int  # time steps taken [-]
     wall_s: float  # wall time of the current attempt [s]
+    phase: str | None  # what the latest attempt was doing: starting, compiling, stepping (None before any)
     error: str | None
     lease_owner: str | None  # worker holding the job while running
     lease_expires: float | None

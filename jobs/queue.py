@@ -18,7 +18,7 @@ from typing import Any
 
 from jobs.models import ACTIVE, TERMINAL, Job, JobState, Lease, sources
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -36,6 +36,7 @@ CREATE TABLE IF NOT EXISTS jobs (
     sim_time REAL NOT NULL DEFAULT 0,
     step INTEGER NOT NULL DEFAULT 0,
     wall_s REAL NOT NULL DEFAULT 0,
+    phase TEXT,
     error TEXT,
     lease_owner TEXT,
     lease_expires REAL,
@@ -104,8 +105,12 @@ class JobQueue:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with self._connect() as db:
             db.execute("PRAGMA journal_mode=WAL")
-            if db.execute("PRAGMA user_version").fetchone()[0] == 0:
+            version = db.execute("PRAGMA user_version").fetchone()[0]
+            if version == 0:
                 db.executescript(_SCHEMA)
+            elif version == 1:  # version 2 added the running attempt's phase
+                db.execute("ALTER TABLE jobs ADD COLUMN phase TEXT")
+            if version < SCHEMA_VERSION:
                 db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
 
     @contextmanager
@@ -231,21 +236,25 @@ class JobQueue:
         with self._connect() as db:
             row = db.execute(
                 "UPDATE jobs SET state = ?, attempts = attempts + 1, lease_owner = ?, lease_expires = ?,"
-                " child = NULL, wall_s = 0, started_at = COALESCE(started_at, ?), updated_at = ?"
+                " child = NULL, wall_s = 0, phase = 'starting', started_at = COALESCE(started_at, ?), updated_at = ?"
                 " WHERE seq = (SELECT seq FROM jobs WHERE state = ? ORDER BY seq LIMIT 1) AND state = ?"
                 " RETURNING *",
                 (JobState.RUNNING, owner, now + lease_s, now, now, JobState.QUEUED, JobState.QUEUED)).fetchone()
         return None if row is None else _job(row)
 
     def heartbeat(self, lease: Lease, lease_s: float, *, progress: tuple[float, float, int, float] | None = None,
-                  child: str | None = None) -> JobState | None:
-        """Renew the lease and record progress (fraction, sim time [s], step, wall [s]) and where the
-        attempt runs; returns the job's state (CANCELLING asks the worker to stop), None if the lease is lost."""
+                  phase: str | None = None, child: str | None = None) -> JobState | None:
+        """Renew the lease and record progress (fraction, sim time [s], step, wall [s]), the attempt's phase
+        (starting, compiling, stepping) and where it runs; returns the job's state (CANCELLING asks the
+        worker to stop), None if the lease is lost."""
         now = time.time()
         sets, args = ["lease_expires = ?", "updated_at = ?"], [now + lease_s, now]
         if progress is not None:
             sets.append("progress = ?, sim_time = ?, step = ?, wall_s = ?")
             args += list(progress)
+        if phase is not None:
+            sets.append("phase = ?")
+            args.append(phase)
         if child is not None:
             sets.append("child = ?")
             args.append(child)

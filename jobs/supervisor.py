@@ -8,12 +8,15 @@ import threading
 import time
 from dataclasses import dataclass
 
+from jobs.child import TRACEBACK
 from jobs.config import WorkerSettings
 from jobs.executor import Execution, Executor, Outcome, Task
 from jobs.identity import is_dead_here, new_owner
+from jobs.local import LocalExecutor
 from jobs.models import Job, JobState, Lease
 from jobs.queue import JobQueue
 from jobs.store import JobStore
+from jobs.warmup import warm_kernels
 
 log = logging.getLogger("jetsph.worker")
 
@@ -36,6 +39,10 @@ class Supervisor:
         self._threads: list[threading.Thread] = []
         self._busy = 0
         self._lock = threading.Lock()
+        self._ready = threading.Event()
+        self.kernels = "unknown"
+        """Engine kernels for this supervisor's jobs: compiling (warm-up running), ready, failed (jobs
+        compile them themselves) or unknown (no warm-up: it is off, or jobs run on Dask)."""
 
     @classmethod
     def from_settings(cls, settings: WorkerSettings) -> Supervisor:
@@ -49,11 +56,17 @@ class Supervisor:
         return self._busy
 
     def start(self) -> None:
-        """Recover what vanished workers left, then start the slot and housekeeping threads."""
+        """Recover what vanished workers left, then start the slot and housekeeping threads; with
+        settings.warmup and local child processes, the slots claim jobs once the kernels are compiled."""
         self._housekeep_once()
         self._threads = [threading.Thread(target=self._slot, name=f"jetsph-slot-{k}", daemon=True)
                          for k in range(self.settings.workers)]
         self._threads.append(threading.Thread(target=self._housekeep, name="jetsph-housekeeping", daemon=True))
+        if self.settings.warmup and isinstance(self.executor, LocalExecutor):
+            self.kernels = "compiling"
+            self._threads.append(threading.Thread(target=self._warm, name="jetsph-warmup", daemon=True))
+        else:
+            self._ready.set()
         for t in self._threads:
             t.start()
         log.info("worker %s started with %d slot(s)", self.owner, self.settings.workers)
@@ -83,8 +96,16 @@ class Supervisor:
         for job_id in self.queue.recover():
             log.warning("recovered job %s from a lost worker", job_id)
 
+    def _warm(self) -> None:
+        try:
+            self.kernels = "ready" if warm_kernels(self.executor, self.settings.job_threads, self._stopping) else "failed"
+        finally:
+            self._ready.set()
+
     # ------------------------------------------------------------------------------------------ slots
     def _slot(self) -> None:
+        while not self._stopping.is_set() and not self._ready.wait(self.settings.poll_s):
+            pass
         while not self._stopping.is_set():
             try:
                 job = self.queue.claim(self.owner, self.settings.lease_s)
@@ -131,7 +152,8 @@ class Supervisor:
             p = execution.progress()
             try:
                 state = self.queue.heartbeat(lease, self.settings.lease_s,
-                                             progress=None if p is None else (p.fraction, p.time, p.step, p.wall_s))
+                                             progress=None if p is None else (p.fraction, p.time, p.step, p.wall_s),
+                                             phase=None if p is None else p.phase)
             except Exception:
                 log.exception("job %s: heartbeat failed; retrying", lease.job_id)
                 continue
@@ -159,6 +181,7 @@ class Supervisor:
         elif outcome.status == "unstable":
             kept = self.queue.finish(lease, JobState.FAILED, f"unstable: {outcome.reason}")
         elif outcome.status == "error":
+            self._log_traceback(job.id)
             kept = self.queue.finish(lease, JobState.FAILED, outcome.reason)
         elif ending.cancelled or self._cancel_requested(lease):
             kept = self.queue.finish(lease, JobState.CANCELLED)
@@ -173,6 +196,12 @@ class Supervisor:
         if not kept:
             log.warning("job %s: attempt %d ended (%s) after its lease was lost or its state changed; left as is",
                         job.id, lease.attempt, outcome.status)
+
+    def _log_traceback(self, job_id: str) -> None:
+        """Copy the traceback the child left (not served to users) into this process's log."""
+        path = self.store.folder(job_id) / TRACEBACK
+        if path.is_file():
+            log.error("job %s: engine error\n%s", job_id, path.read_text().rstrip())
 
     def _cancel_requested(self, lease: Lease) -> bool:
         """True when a cancel arrived after the last heartbeat."""

@@ -14,7 +14,13 @@ from service.config import Settings
 
 def parser() -> argparse.ArgumentParser:
     """The `jetsph serve` flags (each overrides its JETSPH_* environment variable)."""
-    p = argparse.ArgumentParser(prog="jetsph serve", description="Serve the jetsph REST API and run its jobs.")
+    p = argparse.ArgumentParser(
+        prog="jetsph serve", description="Serve the jetsph REST API and run its jobs.",
+        epilog="Security: set JETSPH_API_KEY to require an API key (X-API-Key or Authorization: Bearer) on every "
+        "/v1 route; serve beyond loopback (--host 0.0.0.0) only with a key, and name the host names clients use "
+        "in JETSPH_ALLOWED_HOSTS (other Host headers get 400). Caps: JETSPH_MAX_PARTICLES, JETSPH_MAX_END_TIME, "
+        "JETSPH_MAX_OUTPUTS, JETSPH_MAX_SAMPLES, JETSPH_MAX_STEPS, JETSPH_MAX_WALL_S, JETSPH_MAX_MEMORY_BYTES, "
+        "JETSPH_MAX_DISK_BYTES (see README).")
     p.add_argument("--host", help="interface to listen on (JETSPH_HOST, default 127.0.0.1)")
     p.add_argument("--port", type=int, help="TCP port (JETSPH_PORT, default 8000)")
     p.add_argument("--data-dir", type=Path, help="job database and folders (JETSPH_DATA_DIR)")
@@ -25,11 +31,23 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+def warn_if_exposed(settings: Settings) -> bool:
+    """Log a warning when the service listens beyond loopback without an API key; True when it warned."""
+    if settings.beyond_loopback and settings.api_key is None:
+        logging.getLogger("jetsph.service").warning(
+            "serving on %s without an API key: anyone who can reach this port can submit and cancel jobs and "
+            "read results; set JETSPH_API_KEY (and JETSPH_ALLOWED_HOSTS to the host names clients use)",
+            settings.host)
+        return True
+    return False
+
+
 def main(argv: list[str]) -> int:
     """Entry point of `jetsph serve`; returns the exit code."""
     args = parser().parse_args(argv)
     settings = Settings(**{k: v for k, v in vars(args).items() if v is not None})
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(name)s: %(message)s")
+    warn_if_exposed(settings)
     uvicorn.run(create_app(settings, run_workers=True), host=settings.host, port=settings.port,
                 log_level="info", timeout_graceful_shutdown=5)
     return 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import re
 from http import HTTPStatus
+from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -22,16 +23,17 @@ class ProblemError(Exception):
     """Raise in a route to answer with a problem; `errors` lists bad fields (422)."""
 
     def __init__(self, status: int, detail: str | None = None, *, errors: list[dict[str, str]] | None = None,
-                 headers: dict[str, str] | None = None):
+                 headers: dict[str, str] | None = None, extra: dict[str, Any] | None = None):
         super().__init__(detail or HTTPStatus(status).phrase)
-        self.status, self.detail, self.errors, self.headers = status, detail, errors, headers
+        self.status, self.detail, self.errors, self.headers, self.extra = status, detail, errors, headers, extra
 
 
 def problem_response(request: Request, status: int, detail: str | None = None, *,
-                     errors: list[dict[str, str]] | None = None, headers: dict[str, str] | None = None) -> JSONResponse:
-    """A problem-details response for `request`."""
+                     errors: list[dict[str, str]] | None = None, headers: dict[str, str] | None = None,
+                     extra: dict[str, Any] | None = None) -> JSONResponse:
+    """A problem-details response for `request`; `extra`: further Problem fields (e.g. the estimate)."""
     body = Problem(title=HTTPStatus(status).phrase, status=status, detail=detail, instance=request.url.path,
-                   errors=None if errors is None else [FieldError(**e) for e in errors])
+                   errors=None if errors is None else [FieldError(**e) for e in errors], **(extra or {}))
     return JSONResponse(body.model_dump(exclude_none=True), status_code=status, headers=headers,
                         media_type=MEDIA_TYPE)
 
@@ -43,6 +45,8 @@ def _allowed(request: Request) -> str:
         pattern = "[^/]+".join(re.escape(part) for part in re.split(r"\{[^}]+\}", template))
         if re.fullmatch(pattern, request.url.path):
             methods |= {m.upper() for m in operations if m.upper() in _METHODS}
+    if "GET" in methods:
+        methods.add("HEAD")  # service.head answers HEAD wherever GET works
     return ", ".join(sorted(methods))
 
 
@@ -55,7 +59,8 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(ProblemError)
     async def _problem(request: Request, exc: ProblemError) -> JSONResponse:
-        return problem_response(request, exc.status, exc.detail, errors=exc.errors, headers=exc.headers)
+        return problem_response(request, exc.status, exc.detail, errors=exc.errors, headers=exc.headers,
+                                extra=exc.extra)
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(request: Request, exc: StarletteHTTPException) -> JSONResponse:

@@ -2,11 +2,14 @@
 from __future__ import annotations
 
 from datetime import UTC, datetime
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
 from jobs.models import Job, JobState
+from service.estimate import SpecEstimate
+
+RUNNING_STATES = frozenset({JobState.RUNNING, JobState.CANCELLING})
 
 
 class FieldError(BaseModel):
@@ -25,6 +28,7 @@ class Problem(BaseModel):
     detail: str | None = Field(None, description="What went wrong in this case.")
     instance: str | None = Field(None, description="The request path.")
     errors: list[FieldError] | None = Field(None, description="Each invalid field (422 only).")
+    estimate: SpecEstimate | None = Field(None, description="What the spec would need (a 422 for exceeded caps).")
 
 
 class JobProgress(BaseModel):
@@ -34,6 +38,10 @@ class JobProgress(BaseModel):
     time: float = Field(description="Simulated time reached [s].")
     step: int = Field(description="Time steps taken [-].")
     wall_s: float = Field(description="Wall time of the current attempt [s].")
+    phase: Literal["starting", "compiling", "stepping"] | None = Field(
+        None, description="What a running attempt is doing: 'starting' (process start-up, loading compiled "
+        "kernels), 'compiling' (Numba compiling the kernels, about a minute on a fresh install; time and "
+        "step stay 0 meanwhile), 'stepping' (time steps); null when not running.")
 
 
 class JobTimings(BaseModel):
@@ -83,7 +91,8 @@ class JobSummary(BaseModel):
         return cls(
             id=job.id, state=job.state, scenario=job.scenario, title=job.title, attempts=job.attempts,
             max_attempts=job.max_attempts, error=job.error, idempotency_key=job.idempotency_key,
-            progress=JobProgress(fraction=job.progress, time=job.sim_time, step=job.step, wall_s=job.wall_s),
+            progress=JobProgress(fraction=job.progress, time=job.sim_time, step=job.step, wall_s=job.wall_s,
+                                 phase=job.phase if job.state in RUNNING_STATES else None),
             timings=JobTimings(created_at=at(job.created_at), started_at=at(job.started_at),
                                finished_at=at(job.finished_at),
                                queued_s=None if job.started_at is None else job.started_at - job.created_at,
@@ -98,6 +107,8 @@ class JobDetail(JobSummary):
     """A job with its resolved spec."""
 
     spec: dict[str, Any] = Field(description="The resolved scenario spec (defaults filled in).")
+    estimate: SpecEstimate | None = Field(None, description="What the spec needs, as estimated when it was "
+                                          "submitted (in the 202 of POST /v1/jobs only).")
 
     @classmethod
     def of(cls, job: Job, **extra: Any) -> JobDetail:
@@ -142,3 +153,7 @@ class Health(BaseModel):
     version: str
     jobs: dict[str, int] = Field(description="Number of jobs in each state.")
     workers: int = Field(description="Workers seen recently (in-process or `jetsph worker`).")
+    kernels: Literal["compiling", "ready", "failed", "unknown"] | None = Field(
+        None, description="The in-process workers' engine kernels: 'compiling' while the start-up warm-up "
+        "runs (jobs wait queued meanwhile, about a minute on a fresh install), 'ready', 'failed' (the first "
+        "job compiles them), 'unknown' (no warm-up); null without in-process workers.")

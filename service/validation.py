@@ -1,37 +1,71 @@
-"""Turn a submitted body into a resolved spec: the engine's validation plus the service's caps, with every
-problem reported as a (field, reason) pair for a 422."""
+"""Turn a submitted body into a resolved spec and its resource estimate: the engine's validation plus the
+service's caps, with every problem reported as a (field, reason) pair for a 422."""
 from __future__ import annotations
 
 from typing import Any
 
-from engine.scenarios import estimate_particle_count
 from engine.spec import ScenarioBase, ValidationError, format_validation_error, parse_spec
 from service.config import Settings
+from service.estimate import SpecEstimate, estimate
 from service.problems import ProblemError
 
 
-def resolve_spec(body: Any, settings: Settings) -> ScenarioBase:
+def parse_body(body: Any) -> ScenarioBase:
     """The validated spec; ProblemError(422) naming each bad field otherwise."""
     if not isinstance(body, dict):
         raise ProblemError(422, "The body must be a scenario spec (a JSON object).",
                            errors=[{"field": "(root)", "reason": "expected a JSON object"}])
     try:
-        spec = parse_spec(body)
+        return parse_spec(body)
     except ValidationError as err:
         raise ProblemError(422, "The scenario spec is invalid.", errors=format_validation_error(err)) from None
-    errors = []
-    if spec.end_time > settings.max_end_time:
-        errors.append({"field": "end_time", "reason": f"{spec.end_time} s exceeds the cap of "
-                                                      f"{settings.max_end_time} s (JETSPH_MAX_END_TIME)"})
+
+
+def estimate_spec(spec: ScenarioBase, settings: Settings, throughput: float | None = None) -> SpecEstimate:
+    """The spec's estimate at `throughput` (measured), else at the configured one; 422 naming
+    particle_spacing when its sizes cannot be estimated."""
     try:
-        particles = estimate_particle_count(spec)
+        return estimate(spec, throughput=throughput or settings.throughput, measured=throughput is not None)
     except (ValueError, ArithmeticError) as err:
-        errors.append({"field": "particle_spacing", "reason": f"cannot estimate the particle count: {err}"})
-    else:
-        if particles > settings.max_particles:
-            errors.append({"field": "particle_spacing",
-                           "reason": f"about {particles} particles exceed the cap of {settings.max_particles} "
-                                     "(JETSPH_MAX_PARTICLES); coarsen the spacing or shrink the geometry"})
+        raise ProblemError(422, "The scenario spec cannot be sized.", errors=[
+            {"field": "particle_spacing", "reason": f"cannot estimate the particle count: {err}"}]) from None
+
+
+def _gib(n: float) -> str:
+    return f"{n / 2**30:.3g} GiB"
+
+
+def limit_errors(spec: ScenarioBase, est: SpecEstimate, settings: Settings) -> list[dict[str, str]]:
+    """Each cap the spec exceeds, as (field to change, reason naming the estimate and the setting)."""
+    checks = [  # (over the cap, field, what is estimated, the cap, setting)
+        (spec.end_time > settings.max_end_time, "end_time", f"{spec.end_time} s simulated",
+         f"{settings.max_end_time} s", "JETSPH_MAX_END_TIME"),
+        (est.particles > settings.max_particles, "particle_spacing", f"about {est.particles} particles",
+         f"{settings.max_particles}", "JETSPH_MAX_PARTICLES"),
+        (est.outputs > settings.max_outputs, "output_interval", f"{est.outputs} snapshots",
+         f"{settings.max_outputs}", "JETSPH_MAX_OUTPUTS"),
+        (est.samples > settings.max_samples, "output_interval", f"{est.samples} time-series rows",
+         f"{settings.max_samples}", "JETSPH_MAX_SAMPLES"),
+        (est.steps > settings.max_steps, "end_time", f"about {est.steps} time steps (dt = {est.dt_s:.3g} s)",
+         f"{settings.max_steps}", "JETSPH_MAX_STEPS"),
+        (est.wall_s > settings.max_wall_s, "end_time", f"about {est.wall_s:.3g} s of stepping "
+         f"at {est.throughput:.3g} particle-steps/s", f"{settings.max_wall_s} s", "JETSPH_MAX_WALL_S"),
+        (est.memory_bytes > settings.max_memory_bytes, "particle_spacing", f"about {_gib(est.memory_bytes)} "
+         "of memory", _gib(settings.max_memory_bytes), "JETSPH_MAX_MEMORY_BYTES"),
+        (est.disk_bytes > settings.max_disk_bytes, "output_interval", f"about {_gib(est.disk_bytes)} of files",
+         _gib(settings.max_disk_bytes), "JETSPH_MAX_DISK_BYTES"),
+    ]
+    return [{"field": field, "reason": f"{what} exceed the cap of {cap} ({setting})"}
+            for over, field, what, cap, setting in checks if over]
+
+
+def resolve_spec(body: Any, settings: Settings, throughput: float | None = None) -> tuple[ScenarioBase, SpecEstimate]:
+    """The validated spec and its estimate; ProblemError(422) naming each bad field or exceeded cap
+    (with the estimate, so a client can show what it would cost)."""
+    spec = parse_body(body)
+    est = estimate_spec(spec, settings, throughput)
+    errors = limit_errors(spec, est, settings)
     if errors:
-        raise ProblemError(422, "The scenario spec exceeds the service's limits.", errors=errors)
-    return spec
+        raise ProblemError(422, "The scenario spec exceeds the service's limits.", errors=errors,
+                           extra={"estimate": est.model_dump()})
+    return spec, est

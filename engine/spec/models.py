@@ -7,9 +7,10 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag, model_validator
 
-Vector = tuple[float, ...]
+Vector = Annotated[tuple[float, ...], Strict(False)]
+"""A point or vector; a JSON/TOML array becomes the tuple (its items stay strict numbers)."""
 
 
 def _tagged(default: str, field: str, *models: type) -> object:
@@ -21,9 +22,13 @@ def _tagged(default: str, field: str, *models: type) -> object:
 
 
 class Frozen(BaseModel):
-    """Base for every spec model: immutable, unknown fields rejected."""
+    """Base for every spec model: immutable, unknown fields rejected, numbers strict and finite.
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    Strict: a number field takes a JSON/TOML number only (an int for a float is fine), never a string
+    ("0.001") or a bool (true); finite: Infinity and NaN are refused, so no value fails later in the engine.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)
 
 
 # --------------------------------------------------------------------------------------------- materials

@@ -9,12 +9,14 @@ from starlette.concurrency import run_in_threadpool
 
 from jobs.models import JobState
 from jobs.queue import IdempotencyConflict, JobNotFound, JobQueue, QueueFull, StateConflict
+from jobs.store import JobStore
 from service import deps
 from service.config import Settings
 from service.openapi import SPEC_BODY
 from service.problems import ProblemError
 from service.routes.responses import problems
 from service.schemas import JobDetail, JobPage, JobSummary
+from service.estimate import measured_throughput
 from service.validation import resolve_spec
 
 router = APIRouter(tags=["jobs"])
@@ -23,8 +25,9 @@ IdempotencyKey = Annotated[str | None, Header(alias="Idempotency-Key", min_lengt
                                                           "same job instead of a new one.")]
 
 
-def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue, response: Response) -> JobDetail:
-    spec = resolve_spec(body, settings)
+def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue, store: JobStore,
+             response: Response) -> JobDetail:
+    spec, est = resolve_spec(body, settings, measured_throughput(queue, store))
     try:
         job, created = queue.submit(spec.model_dump(mode="json"), scenario=spec.scenario, title=spec.title,
                                     idempotency_key=key, max_attempts=settings.max_attempts,
@@ -36,19 +39,25 @@ def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue,
     response.headers["Location"] = f"/v1/jobs/{job.id}"
     if not created:
         response.headers["Idempotent-Replayed"] = "true"
-    return JobDetail.of(job)
+    return JobDetail.of(job, estimate=est)
+
+
+async def json_body(request: Request) -> object:
+    """The request body parsed as JSON; 422 when it is not JSON (its media type is checked by service.guards)."""
+    try:
+        return json.loads(await request.body())
+    except (ValueError, RecursionError) as err:
+        raise ProblemError(422, "The body is not valid JSON.",
+                           errors=[{"field": "(body)", "reason": str(err)}]) from None
 
 
 @router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 422, 503))
 async def submit_job(request: Request, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
-                     idempotency_key: IdempotencyKey = None) -> JobDetail:
-    """Validate a scenario spec and queue it; 202 with the job and its `Location`."""
-    try:
-        body = json.loads(await request.body())
-    except (ValueError, RecursionError) as err:
-        raise ProblemError(422, "The body is not valid JSON.",
-                           errors=[{"field": "(body)", "reason": str(err)}]) from None
-    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, response)
+                     store: deps.StoreDep, idempotency_key: IdempotencyKey = None) -> JobDetail:
+    """Validate a scenario spec, check it against the service's caps and queue it; 202 with the job, its
+    resource `estimate` and its `Location`. A spec over a cap is a 422 naming the field, with the estimate."""
+    body = await json_body(request)
+    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, store, response)
 
 
 @router.get("/jobs", responses=problems(401, 422))

@@ -2,10 +2,12 @@
 their media types. Only known names are looked up, so nothing outside the job folder can be read."""
 from __future__ import annotations
 
-from enum import StrEnum
 from pathlib import Path
 
+from typing import Annotated
+
 from fastapi import APIRouter
+from fastapi import Path as Path_
 from fastapi.responses import FileResponse
 
 from jobs.models import Job
@@ -16,7 +18,6 @@ from service.routes.responses import problems
 from service.schemas import Image, ImageList
 
 router = APIRouter(tags=["results"])
-ResultFile = StrEnum("ResultFile", {name.replace(".", "_"): name for name in RESULT_FILES})
 
 
 def _content(media_type: str) -> dict:
@@ -66,6 +67,10 @@ def get_image(name: str, job: deps.JobDep, store: deps.StoreDep) -> FileResponse
 @router.get("/jobs/{job_id}/files/{name}", response_class=FileResponse,
             responses={200: {"description": "The file", "content": {t: {} for t in sorted(set(RESULT_FILES.values()))}},
                        **problems(401, 404, 409)})
-def get_file(name: ResultFile, job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
-    """A file of the job folder: result.h5 (HDF5 snapshots), spec.json, metrics.json, timeseries.csv, log.txt."""
-    return _serve(job, store.result_file(job.id, name.value), name.value)
+def get_file(name: Annotated[str, Path_(description=f"One of {', '.join(RESULT_FILES)}.")], job: deps.JobDep,
+             store: deps.StoreDep) -> FileResponse:
+    """A file of the job folder: result.h5 (HDF5 snapshots), spec.json, metrics.json, timeseries.csv,
+    crater_profile.csv, log.txt; 404 for any other name."""
+    if name not in RESULT_FILES:
+        raise ProblemError(404, f"no file {name!r}: the files are {', '.join(RESULT_FILES)}")
+    return _serve(job, store.result_file(job.id, name), name)

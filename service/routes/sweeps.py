@@ -62,7 +62,7 @@ def _create(body: SweepRequest, settings: Settings, queue: JobQueue) -> dict[str
     try:
         sweep = create_sweep(queue, body.base, [Parameter(p.path, p.values) for p in body.parameters],
                              mode=body.mode, metrics=body.metrics, title=body.title, max_points=max_points(),
-                             resolve=lambda data: resolve_spec(data, settings), max_attempts=settings.max_attempts,
+                             resolve=lambda data: resolve_spec(data, settings)[0], max_attempts=settings.max_attempts,
                              max_active=settings.max_queue)
     except SweepError as err:
         raise ProblemError(422, str(err), errors=err.errors) from None

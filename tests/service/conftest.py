@@ -19,7 +19,7 @@ from service.app import create_app
 from service.config import Settings
 from tests.conftest import ROOT, poll
 
-FAST = {"threads_per_job": 1, "lease_s": 3.0, "poll_s": 0.1, "cancel_grace_s": 2.0}
+FAST = {"threads_per_job": 1, "lease_s": 3.0, "poll_s": 0.1, "cancel_grace_s": 2.0, "warmup": False}
 
 
 @contextmanager

@@ -74,7 +74,7 @@ def test_state_conflicts_are_409_and_names_are_checked(api, tiny_spec):
     _problem(api.get(f"{path}/files/result.h5"), 409)
     for name in ["..%2F..%2Fjobs.db", "spec.json", ".hidden.png", "x.txt"]:
         _problem(api.get(f"{path}/images/{name}"), 404)
-    _problem(api.get(f"{path}/files/checkpoint.npz"), 422)  # not a served file name
+    _problem(api.get(f"{path}/files/checkpoint.npz"), 404)  # not a served file name
     api.post("/v1/jobs", json=tiny_spec(), headers={"Idempotency-Key": "k1"})
     _problem(api.post("/v1/jobs", json={**tiny_spec(), "title": "other"}, headers={"Idempotency-Key": "k1"}), 409)
     api.post(f"{path}/cancel")

@@ -15,7 +15,7 @@ from engine.spec import read_spec_file
 from engine.spec.examples import example_path
 from service.app import create_app
 from service.config import Settings
-client = TestClient(create_app(Settings(data_dir=tempfile.mkdtemp(), workers=0)))
+client = TestClient(create_app(Settings(data_dir=tempfile.mkdtemp(), workers=0)), base_url="http://127.0.0.1")
 assert client.post("/v1/jobs", json=read_spec_file(example_path("tiny_tank_2d"))).status_code == 202
 assert client.get("/openapi.json").status_code == 200
 print(sorted(m for m in sys.modules if m.split(".")[0] == "numba"))

@@ -19,7 +19,7 @@ def test_web_folder_is_served_at_the_root(tmp_path: Path):
         assert client.get("/app.js").headers["content-type"].startswith("text/javascript")
         assert client.get("/nothing.html").headers["content-type"] == "application/problem+json"
         wrong_method = client.put("/v1/jobs")
-        assert wrong_method.status_code == 405 and wrong_method.headers["allow"] == "GET, POST"
+        assert wrong_method.status_code == 405 and wrong_method.headers["allow"] == "GET, HEAD, POST"  # HEAD wherever GET
         preflight = client.options("/v1/jobs", headers={"Origin": "http://ui.example",
                                                         "Access-Control-Request-Method": "POST"})
         assert preflight.headers["access-control-allow-origin"] == "http://ui.example"

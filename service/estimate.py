@@ -1,0 +1,109 @@
+"""What a spec will cost before it runs: particles, snapshots, time-series rows, time steps, wall time,
+memory and disk, from the spec's sizes alone (no arrays, no Numba), so the service can refuse a job that
+would not fit instead of failing it (or retrying it) later.
+
+Steps come from the CFL limit dt = cfl h / (c_max + v_ref) (h = smoothing_ratio dx; c_max the largest
+material sound speed, v_ref the scenario's reference speed, as the engine resolves them); the engine's
+force and viscous limits can only make dt smaller, so the step count is a lower bound. Wall time is
+particle-steps over a throughput [particle-steps/s]: the median measured by recent finished jobs, else
+the configured JETSPH_THROUGHPUT."""
+from __future__ import annotations
+
+import json
+import math
+import statistics
+
+import numpy as np
+from pydantic import BaseModel, Field
+
+from engine.particles.fields import FIELDS
+from engine.scenarios import estimate_particle_count
+from engine.spec.models import BoxBody, CustomSpec, ElasticMaterial, FluidMaterial, ScenarioBase, WaterjetSpec
+from jobs.models import JobState
+from jobs.queue import JobQueue
+from jobs.store import JobStore
+
+SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval (engine.integrate.simulation, checked by a test)
+DIAGNOSTIC_COLUMNS = 8  # time-series columns before the probes' (4 per probe)
+RAM_PER_PARTICLE = 1300  # [bytes] peak RSS per particle, from `jetsph bench` (1230 MB at 1 M particles)
+SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8 + sum(f.components * np.dtype(f.dtype).itemsize for f in FIELDS if f.output)
+"""[bytes] one particle in one result.h5 step: the output fields plus position (3) and two stress invariants."""
+MEASURED_JOBS = 20  # recent succeeded jobs whose throughput is measured
+MIN_MEASURED_WALL_S = 5.0  # [s] shorter runs are mostly start-up and say little about throughput
+
+
+class SpecEstimate(BaseModel):
+    """The resources a spec needs, as estimated at submission."""
+
+    particles: int = Field(description="Particles the run holds at most [-].")
+    outputs: int = Field(description="result.h5 snapshots, t = 0 included [-].")
+    samples: int = Field(description="timeseries.csv rows [-] (20 per output interval).")
+    dt_s: float = Field(description="CFL time step cfl h / (c_max + v_ref) [s] (an upper bound of dt).")
+    steps: int = Field(description="Time steps to end_time at dt_s [-] (a lower bound).")
+    throughput: float = Field(description="Particle-steps per second the wall time assumes [1/s].")
+    throughput_source: str = Field(description="'measured' (median of recent finished jobs) or 'configured' "
+                                   "(JETSPH_THROUGHPUT).")
+    wall_s: float = Field(description="Estimated stepping wall time [s] (compiling and writing not included).")
+    memory_bytes: int = Field(description="Estimated peak memory of the job process [bytes].")
+    disk_bytes: int = Field(description="Estimated size of result.h5, checkpoint and time series [bytes].")
+
+
+def _p_wave_speed(material: ElasticMaterial) -> float:
+    """sqrt((K + 4 G / 3) / rho) [m/s], the engine's solid sound speed."""
+    return math.sqrt((material.bulk_modulus + 4.0 * material.shear_modulus / 3.0) / material.density)
+
+
+def _custom_reference_speed(spec: CustomSpec) -> float:
+    """Largest body speed and the free-fall speed sqrt(2 g H) of the tallest body [m/s] (as
+    engine.scenarios.custom.reference_velocity, from the bodies' extents instead of their particles)."""
+    speeds = [math.dist((0.0, 0.0, 0.0), spec.vector(b.velocity, "velocity")) for b in spec.bodies]
+    heights = []
+    for b in spec.bodies:
+        if isinstance(b, BoxBody):
+            heights.append(spec.vector(b.upper, "upper")[2] - spec.vector(b.lower, "lower")[2])
+        else:
+            heights.append(2.0 * b.radius if spec.dimension == 2 else b.length)
+    height = max(heights) + spec.particle_spacing
+    return max(max(speeds), math.sqrt(2.0 * spec.gravity * height), 1e-3)
+
+
+def signal_speeds(spec: ScenarioBase) -> tuple[float, float]:
+    """(largest sound speed c_max, reference speed v_ref) [m/s] of a scenario."""
+    if isinstance(spec, WaterjetSpec):
+        v = spec.resolved_jet_velocity
+        return max(spec.water_sound_speed or 10.0 * v, _p_wave_speed(spec.rock_material())), v
+    v = _custom_reference_speed(spec)
+    speeds = [(m.sound_speed or 10.0 * v) if isinstance(m, FluidMaterial) else _p_wave_speed(m)
+              for m in spec.materials.values()]
+    return max(speeds), v
+
+
+def measured_throughput(queue: JobQueue, store: JobStore) -> float | None:
+    """Median particle-steps/s of the recent succeeded jobs that stepped long enough; None without any."""
+    rates = []
+    for job in queue.page({JobState.SUCCEEDED}, limit=MEASURED_JOBS)[0]:
+        path = store.result_file(job.id, "metrics.json")
+        try:
+            run = json.loads(path.read_text())["run"] if path is not None else {}
+        except (OSError, ValueError, KeyError):
+            continue
+        stepping = run.get("wall_time_s", 0.0) - run.get("compile_s", 0.0)
+        if stepping >= MIN_MEASURED_WALL_S and run.get("particle_steps_per_s", 0.0) > 0:
+            rates.append(float(run["particle_steps_per_s"]))
+    return statistics.median(rates) if rates else None
+
+
+def estimate(spec: ScenarioBase, *, throughput: float, measured: bool) -> SpecEstimate:
+    """The resources `spec` needs; ValueError or ArithmeticError when its sizes cannot be estimated."""
+    particles = estimate_particle_count(spec)
+    outputs = math.ceil(spec.end_time / spec.output_interval * (1 - 1e-12)) + 1
+    samples = math.ceil(spec.end_time / spec.output_interval * SAMPLES_PER_OUTPUT * (1 - 1e-12)) + 8
+    c_max, v_ref = signal_speeds(spec)
+    dt = spec.numerics.cfl * spec.numerics.smoothing_ratio * spec.particle_spacing / (c_max + v_ref)
+    steps = math.ceil(spec.end_time / dt)
+    series = samples * (DIAGNOSTIC_COLUMNS + 4 * len(spec.probes))
+    return SpecEstimate(
+        particles=particles, outputs=outputs, samples=samples, dt_s=dt, steps=steps, throughput=throughput,
+        throughput_source="measured" if measured else "configured", wall_s=particles * steps / throughput,
+        memory_bytes=particles * RAM_PER_PARTICLE + 8 * series,
+        disk_bytes=(outputs + 1) * particles * SNAPSHOT_BYTES_PER_PARTICLE + 24 * series)
