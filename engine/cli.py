@@ -68,7 +68,7 @@ def _invalid(message: str) -> int:
 
 
 def _load(args) -> tuple[object, Path] | int:
-    from engine.spec import ValidationError, format_validation_error, load_spec, parse_spec, read_spec_file
+    from engine.spec import ValidationError, describe_validation_error, load_spec, parse_spec, read_spec_file
 
     try:
         if args.resume is not None:
@@ -79,7 +79,7 @@ def _load(args) -> tuple[object, Path] | int:
             return _invalid("give SPEC and --out DIR (or --resume DIR)")
         return load_spec(args.spec, args.overrides), args.out
     except ValidationError as err:
-        return _invalid("; ".join(f"{e['field']}: {e['reason']}" for e in format_validation_error(err)))
+        return _invalid(describe_validation_error(err))
     except (OSError, ValueError, KeyError, IndexError, TypeError) as err:
         return _invalid(str(err))
 

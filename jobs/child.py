@@ -121,10 +121,10 @@ def main() -> int:
 def user_message(err: Exception, out_dir: Path) -> str:
     """The error as a user sees it: type and message, a validation error as one sentence per field,
     without server paths (the job folder and the source tree become relative names)."""
-    from engine.spec import ValidationError, format_validation_error
+    from engine.spec import ValidationError, describe_validation_error
 
     if isinstance(err, ValidationError):
-        text = " ".join(f"{e['field']}: {e['reason']}." for e in format_validation_error(err))
+        text = describe_validation_error(err)
     else:
         text = f"{type(err).__name__}: {err}"
     for root, name in ((str(out_dir), "."), (str(Path(__file__).resolve().parent.parent), "<jetsph>")):

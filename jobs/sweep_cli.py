@@ -105,7 +105,7 @@ class _Bar:
 
 
 def run_sweep(args: argparse.Namespace) -> int:
-    from engine.spec import ValidationError, format_validation_error
+    from engine.spec import ValidationError, describe_validation_error
 
     try:
         base, section = _base_and_section(args.spec, args.overrides)
@@ -133,7 +133,7 @@ def run_sweep(args: argparse.Namespace) -> int:
             print(f"invalid sweep: {e['field']}: {e['reason']}", file=sys.stderr)
         return EXIT_INVALID
     except ValidationError as err:
-        print(f"invalid spec: {format_validation_error(err)}", file=sys.stderr)
+        print(f"invalid spec: {describe_validation_error(err)}", file=sys.stderr)
         return EXIT_INVALID
     store = _NamedStore(out)
     store.names = {p["job_id"]: p["name"] for p in sweep.points}

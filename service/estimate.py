@@ -45,6 +45,8 @@ class SpecEstimate(BaseModel):
                                    "(JETSPH_THROUGHPUT).")
     wall_s: float = Field(description="Estimated stepping wall time [s] (compiling and writing not included).")
     memory_bytes: int = Field(description="Estimated peak memory of the job process [bytes].")
+    series_bytes: int = Field(description="Of which the time-series buffer, sized by end_time / "
+                              "output_interval [bytes].")
     disk_bytes: int = Field(description="Estimated size of result.h5, checkpoint and time series [bytes].")
 
 
@@ -101,9 +103,9 @@ def estimate(spec: ScenarioBase, *, throughput: float, measured: bool) -> SpecEs
     c_max, v_ref = signal_speeds(spec)
     dt = spec.numerics.cfl * spec.numerics.smoothing_ratio * spec.particle_spacing / (c_max + v_ref)
     steps = math.ceil(spec.end_time / dt)
-    series = samples * (DIAGNOSTIC_COLUMNS + 4 * len(spec.probes))
+    series = samples * (DIAGNOSTIC_COLUMNS + 4 * len(spec.probes))  # float64 values
     return SpecEstimate(
         particles=particles, outputs=outputs, samples=samples, dt_s=dt, steps=steps, throughput=throughput,
         throughput_source="measured" if measured else "configured", wall_s=particles * steps / throughput,
-        memory_bytes=particles * RAM_PER_PARTICLE + 8 * series,
+        memory_bytes=particles * RAM_PER_PARTICLE + 8 * series, series_bytes=8 * series,
         disk_bytes=(outputs + 1) * particles * SNAPSHOT_BYTES_PER_PARTICLE + 24 * series)

@@ -37,6 +37,7 @@ def _gib(n: float) -> str:
 
 def limit_errors(spec: ScenarioBase, est: SpecEstimate, settings: Settings) -> list[dict[str, str]]:
     """Each cap the spec exceeds, as (field to change, reason naming the estimate and the setting)."""
+    memory_field = "output_interval" if 2 * est.series_bytes > est.memory_bytes else "particle_spacing"
     checks = [  # (over the cap, field, what is estimated, the cap, setting)
         (spec.end_time > settings.max_end_time, "end_time", f"{spec.end_time} s simulated",
          f"{settings.max_end_time} s", "JETSPH_MAX_END_TIME"),
@@ -50,7 +51,7 @@ def limit_errors(spec: ScenarioBase, est: SpecEstimate, settings: Settings) -> l
          f"{settings.max_steps}", "JETSPH_MAX_STEPS"),
         (est.wall_s > settings.max_wall_s, "end_time", f"about {est.wall_s:.3g} s of stepping "
          f"at {est.throughput:.3g} particle-steps/s", f"{settings.max_wall_s} s", "JETSPH_MAX_WALL_S"),
-        (est.memory_bytes > settings.max_memory_bytes, "particle_spacing", f"about {_gib(est.memory_bytes)} "
+        (est.memory_bytes > settings.max_memory_bytes, memory_field, f"about {_gib(est.memory_bytes)} "
          "of memory", _gib(settings.max_memory_bytes), "JETSPH_MAX_MEMORY_BYTES"),
         (est.disk_bytes > settings.max_disk_bytes, "output_interval", f"about {_gib(est.disk_bytes)} of files",
          _gib(settings.max_disk_bytes), "JETSPH_MAX_DISK_BYTES"),

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import re
 import tomllib
 from pathlib import Path
 from typing import Any
@@ -11,7 +12,8 @@ from pydantic import TypeAdapter, ValidationError
 from engine.spec.models import SCENARIO_MODELS, CustomSpec, ScenarioBase
 
 __all__ = ["ScenarioBase", "CustomSpec", "SCENARIO_MODELS", "parse_spec", "load_spec", "apply_overrides",
-           "scenario_schemas", "json_schema", "ValidationError", "format_validation_error"]
+           "scenario_schemas", "json_schema", "ValidationError", "format_validation_error",
+           "describe_validation_error"]
 
 
 def _union():
@@ -71,16 +73,38 @@ def json_schema() -> dict:
     return TypeAdapter(_union()).json_schema()
 
 
+_NAMED = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.+)$", re.S)
+
+
+def _reason(e: dict) -> str:
+    """pydantic's message, without its "Value error, " prefix, and a wrong tag named plainly."""
+    if e["type"] == "union_tag_invalid":
+        return f"unknown kind {e['ctx']['tag']!r}; expected one of {e['ctx']['expected_tags']}"
+    return e["msg"].removeprefix("Value error, ")
+
+
 def format_validation_error(err: ValidationError) -> list[dict[str, str]]:
-    """Each error as {field: dotted path, reason: message}."""
+    """Each error as {field: dotted path, reason: message}; a model check's "name: reason" message
+    names its field below the model's path (e.g. (root) + "output_interval: ..." -> output_interval)."""
     out = []
     for e in err.errors():
         loc = list(e["loc"])
         if loc and loc[0] in SCENARIO_MODELS:  # the union's tag, not a field
             loc = loc[1:]
-        reason = e["msg"]
+        reason = _reason(e)
         if not loc and e["type"] == "union_tag_invalid":
             loc = ["scenario"]
             reason = f"unknown scenario {e['ctx']['tag']!r}; known: {', '.join(SCENARIO_MODELS)}"
-        out.append({"field": ".".join(str(p) for p in loc) or "(root)", "reason": reason})
+        named = _NAMED.match(reason)
+        if named:
+            loc, reason = [*loc, named.group(1)], named.group(2)
+        out.append({"field": ".".join(str(p) for p in loc) or "(root)", "reason": " ".join(reason.split())})
     return out
+
+
+def describe_validation_error(err: ValidationError) -> str:
+    """The errors as one readable sentence per field: "field: reason; other reason." ..."""
+    by_field: dict[str, list[str]] = {}
+    for e in format_validation_error(err):
+        by_field.setdefault(e["field"], []).append(e["reason"])
+    return " ".join(f"{field}: {'; '.join(reasons)}." for field, reasons in by_field.items())

@@ -14,6 +14,11 @@ def _fields(data):
     return {e["field"]: e["reason"] for e in format_validation_error(info.value)}
 
 
+def _text(data):
+    """Every error as "field: reason" in one string (a model check's message may name the field)."""
+    return " ".join(f"{k}: {v}" for k, v in _fields(data).items())
+
+
 def test_defaults_fill_in_and_spec_is_frozen():
     spec = parse_spec(BASE)
     assert spec.scenario == "custom" and spec.dimension == 2 and spec.materials["water"].density == 1000.0
@@ -32,20 +37,20 @@ def test_bad_fields_are_named(change, field):
 
 
 def test_cross_field_errors_name_the_field():
-    reasons = " ".join(_fields({**BASE, "bodies": [{"material": "lava", "lower": [0, 0], "upper": [1, 1]}]}).values())
-    assert "bodies.0.material" in reasons
-    reasons = " ".join(_fields({**BASE, "bodies": [{"lower": [0, 0, 0], "upper": [1, 1]}]}).values())
-    assert "bodies.0.lower" in reasons
+    fields = _fields({**BASE, "bodies": [{"material": "lava", "lower": [0, 0], "upper": [1, 1]}]})
+    assert "bodies.0.material" in fields, fields  # a model check's "name: reason" names the field
+    fields = _fields({**BASE, "bodies": [{"lower": [0, 0, 0], "upper": [1, 1]}]})
+    assert "bodies.0.lower" in fields, fields
 
 
 def test_absorbing_layer_errors_name_the_field():
     layer = {"axis": "y", "side": "upper", "face": 0.1, "thickness": 0.01}
-    reasons = " ".join(_fields({**BASE, "absorbing_layers": [layer]}).values())
+    reasons = _text({**BASE, "absorbing_layers": [layer]})
     assert "absorbing_layers.0.axis" in reasons
-    reasons = " ".join(_fields({**BASE, "absorbing_layers": [{**layer, "axis": "x", "materials": ["lava"]}]}).values())
+    reasons = _text({**BASE, "absorbing_layers": [{**layer, "axis": "x", "materials": ["lava"]}]})
     assert "absorbing_layers.0.materials" in reasons
     assert "absorbing_layers.0.thickness" in _fields({**BASE, "absorbing_layers": [{**layer, "thickness": 0}]})
-    reasons = " ".join(_fields({"scenario": "waterjet", "absorbing_thickness": 3e-3}).values())
+    reasons = _text({"scenario": "waterjet", "absorbing_thickness": 3e-3})
     assert "absorbing_thickness" in reasons
 
 
