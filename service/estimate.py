@@ -3,8 +3,9 @@ memory and disk, from the spec's sizes alone (no arrays, no Numba), so the servi
 would not fit instead of failing it (or retrying it) later.
 
 Steps come from the CFL limit dt = cfl h / (c_max + v_ref) (h = smoothing_ratio dx; c_max the largest
-material sound speed, v_ref the scenario's reference speed, as the engine resolves them); the engine's
-force and viscous limits can only make dt smaller, so the step count is a lower bound. Wall time is
+material sound speed, v_ref the scenario's reference speed, as the engine resolves them): about the
+steps taken (the engine's force and viscous limits can make dt smaller, flow slower than v_ref larger;
+within a few per cent on the shipped tank and waterjet, tests/service/test_estimate.py). Wall time is
 particle-steps over a throughput [particle-steps/s]: the median measured by recent finished jobs, else
 the configured JETSPH_THROUGHPUT."""
 from __future__ import annotations
@@ -38,8 +39,8 @@ class SpecEstimate(BaseModel):
     particles: int = Field(description="Particles the run holds at most [-].")
     outputs: int = Field(description="result.h5 snapshots, t = 0 included [-].")
     samples: int = Field(description="timeseries.csv rows [-] (20 per output interval).")
-    dt_s: float = Field(description="CFL time step cfl h / (c_max + v_ref) [s] (an upper bound of dt).")
-    steps: int = Field(description="Time steps to end_time at dt_s [-] (a lower bound).")
+    dt_s: float = Field(description="CFL time step cfl h / (c_max + v_ref) [s].")
+    steps: int = Field(description="Time steps to end_time at dt_s [-].")
     throughput: float = Field(description="Particle-steps per second the wall time assumes [1/s].")
     throughput_source: str = Field(description="'measured' (median of recent finished jobs) or 'configured' "
                                    "(JETSPH_THROUGHPUT).")
@@ -65,8 +66,7 @@ def _custom_reference_speed(spec: CustomSpec) -> float:
             heights.append(spec.vector(b.upper, "upper")[2] - spec.vector(b.lower, "lower")[2])
         else:
             heights.append(2.0 * b.radius if spec.dimension == 2 else b.length)
-    height = max(heights) + spec.particle_spacing
-    return max(max(speeds), math.sqrt(2.0 * spec.gravity * height), 1e-3)
+    return max(max(speeds), math.sqrt(2.0 * spec.gravity * max(heights)), 1e-3)
 
 
 def signal_speeds(spec: ScenarioBase) -> tuple[float, float]:

@@ -1,9 +1,11 @@
-"""CLI contract: exit codes, files written, schema, examples."""
+"""CLI contract: exit codes, files written, schema, examples, presets, --version, warmup."""
 import json
+import re
 import subprocess
 import sys
 
 import h5py
+import pytest
 
 from engine.spec.examples import example_path, list_examples
 
@@ -97,3 +99,59 @@ def test_schema_and_examples_commands(tmp_path):
     target = tmp_path / "x.toml"
     assert _jetsph("examples", "tiny_tank_2d", "--write", str(target)).returncode == 0
     assert target.read_text() == example_path("tiny_tank_2d").read_text()
+
+
+def test_run_metrics_keep_compile_time_apart(tmp_path):
+    out = tmp_path / "run"
+    assert _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(out), "--set", "end_time=0.01",
+                   "--set", "output_interval=0.01").returncode == 0
+    run = json.loads((out / "metrics.json").read_text())["run"]
+    assert 0.0 <= run["compile_s"] <= run["wall_time_s"]
+    stepping = run["wall_time_s"] - run["compile_s"]
+    assert abs(run["particle_steps_per_s"] - run["particles"] * run["steps"] / stepping) < 1e-6 * run[
+        "particle_steps_per_s"]  # over stepping only
+
+
+@pytest.mark.parametrize("override, field", [
+    ("gravity=Infinity", "gravity"),
+    ("gravity=NaN", "gravity"),
+    ('particle_spacing="0.01"', "particle_spacing"),
+    ("end_time=true", "end_time"),
+])
+def test_non_finite_and_non_numeric_overrides_exit_2_naming_the_field(tmp_path, override, field):
+    proc = _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(tmp_path / "r"), "--set", override)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.startswith(f"invalid spec: {field}: ") and proc.stderr.count("\n") == 1, proc.stderr
+
+
+def test_version():
+    proc = _jetsph("--version")
+    assert proc.returncode == 0 and re.fullmatch(r"jetsph \S+\n", proc.stdout), proc.stdout
+
+
+def test_presets_print_a_readable_table_and_json_on_request():
+    table = _jetsph("presets").stdout
+    assert "\\u" not in table and "°C" in table and "{" not in table.splitlines()[0]
+    lines = table.splitlines()
+    assert lines[0].startswith("water (fluid): ")
+    assert re.match(r"  density +1000\.0 +common value$", lines[1]), lines[1]
+    assert any(line.startswith("kimachi_sandstone (elastic): ") for line in lines)
+    presets = json.loads(_jetsph("presets", "--json").stdout)
+    assert {p["name"] for p in presets} >= {"water", "kimachi_sandstone"}
+
+
+def test_the_progress_line_says_when_kernels_compile(capsys):
+    from engine.cli import _Reporter
+    from engine.runner import Progress
+
+    reporter = _Reporter(end_time=1.0)  # stderr is not a terminal here: log lines
+    reporter(Progress(fraction=0.0, time=0.0, step=0, wall_s=0.1, phase="compiling"))
+    reporter(Progress(fraction=1.0, time=1.0, step=10, wall_s=60.0))
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].startswith("compiling kernels") and err[1].startswith("t = 1 s (100.0 %)")
+
+
+def test_warmup_fills_the_cache_and_says_so(tmp_path):
+    proc = _jetsph("warmup", timeout=900)
+    assert proc.returncode == 0, proc.stderr
+    assert re.search(r"kernels ready in [0-9.]+ s \((compiled in [0-9.]+ s|all loaded from the cache)", proc.stderr)

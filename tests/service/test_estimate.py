@@ -1,0 +1,55 @@
+"""The resource estimate against real runs: the particle count bounds the run's, the CFL step count is
+within 20 % of the steps taken, the time-series rows are bounded, and the throughput
+is the median measured by recent succeeded jobs (the configured one without any)."""
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from engine.spec import apply_overrides, parse_spec, read_spec_file
+from engine.spec.examples import example_path
+from engine.warmup import WARMUP_RUNS
+from jobs.models import Lease, JobState
+from jobs.queue import JobQueue
+from jobs.store import JobStore
+from service.estimate import SAMPLES_PER_OUTPUT, estimate, measured_throughput
+
+
+def test_samples_per_output_is_the_engines():
+    from engine.integrate.simulation import SAMPLES_PER_OUTPUT as ENGINE
+    assert SAMPLES_PER_OUTPUT == ENGINE
+
+
+@pytest.mark.parametrize("name, overrides", WARMUP_RUNS, ids=[n for n, _ in WARMUP_RUNS])
+def test_estimate_bounds_a_real_run(warm_engine, tmp_path, name, overrides):
+    from engine.io.files import read_csv_rows
+    from engine.runner import run_scenario
+
+    spec = parse_spec(apply_overrides(read_spec_file(example_path(name)), overrides))
+    est = estimate(spec, throughput=1e6, measured=False)
+    run = run_scenario(spec, tmp_path).metrics["run"]
+    assert run["particles"] <= est.particles <= 3 * run["particles"], (run["particles"], est.particles)
+    assert abs(est.steps - run["steps"]) <= 0.2 * run["steps"], (run["steps"], est.steps)
+    assert len(read_csv_rows(tmp_path / "timeseries.csv")[1]) <= est.samples
+    assert est.outputs == 2  # t = 0 and end_time
+
+
+def _succeeded(queue: JobQueue, store: JobStore, tiny_spec, run: dict) -> None:
+    job, _ = queue.submit(tiny_spec(f"title=\"{len(queue.page()[0])}\""), scenario="custom")
+    claimed = queue.claim("w", 30)
+    folder = store.prepare(job.id, job.spec)
+    (folder / "metrics.json").write_text(json.dumps({"run": run}))
+    assert queue.finish(Lease(job.id, "w", claimed.attempts), JobState.SUCCEEDED)
+
+
+def test_throughput_is_the_median_of_recent_long_enough_runs(tmp_path, tiny_spec):
+    queue, store = JobQueue(tmp_path / "jobs.db"), JobStore(tmp_path / "jobs")
+    assert measured_throughput(queue, store) is None
+    _succeeded(queue, store, tiny_spec, {"wall_time_s": 2.0, "compile_s": 0.0, "particle_steps_per_s": 9e9})
+    assert measured_throughput(queue, store) is None  # too short to say anything
+    _succeeded(queue, store, tiny_spec, {"wall_time_s": 72.0, "compile_s": 70.0, "particle_steps_per_s": 9e9})
+    assert measured_throughput(queue, store) is None  # mostly compiling
+    for rate in (1e5, 2e5, 4e5):
+        _succeeded(queue, store, tiny_spec, {"wall_time_s": 30.0, "compile_s": 1.0, "particle_steps_per_s": rate})
+    assert measured_throughput(queue, store) == 2e5
