@@ -7,6 +7,7 @@ from __future__ import annotations
 import threading
 import time
 from collections.abc import Callable
+from typing import Self
 
 from numba.core import event
 
@@ -46,7 +47,7 @@ class CompileWatch(event.Listener):
         if last and self.on_change is not None:
             self.on_change(False)
 
-    def __enter__(self) -> CompileWatch:
+    def __enter__(self) -> Self:
         self._installed = event.install_listener("numba:compile", self)
         self._installed.__enter__()
         return self

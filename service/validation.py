@@ -49,10 +49,10 @@ def limit_errors(spec: ScenarioBase, est: SpecEstimate, settings: Settings) -> l
          f"{settings.max_samples}", "JETSPH_MAX_SAMPLES"),
         (est.steps > settings.max_steps, "end_time", f"about {est.steps} time steps (dt = {est.dt_s:.3g} s)",
          f"{settings.max_steps}", "JETSPH_MAX_STEPS"),
-        (est.wall_s > settings.max_wall_s, "end_time", f"about {est.wall_s:.3g} s of stepping "
-         f"at {est.throughput:.3g} particle-steps/s", f"{settings.max_wall_s} s", "JETSPH_MAX_WALL_S"),
-        (est.memory_bytes > settings.max_memory_bytes, memory_field, f"about {_gib(est.memory_bytes)} "
-         "of memory", _gib(settings.max_memory_bytes), "JETSPH_MAX_MEMORY_BYTES"),
+        (est.wall_s > settings.max_wall_s, "end_time", (f"about {est.wall_s:.3g} s of stepping "
+         f"at {est.throughput:.3g} particle-steps/s"), f"{settings.max_wall_s} s", "JETSPH_MAX_WALL_S"),
+        (est.memory_bytes > settings.max_memory_bytes, memory_field, f"about {_gib(est.memory_bytes)} of memory",
+         _gib(settings.max_memory_bytes), "JETSPH_MAX_MEMORY_BYTES"),
         (est.disk_bytes > settings.max_disk_bytes, "output_interval", f"about {_gib(est.disk_bytes)} of files",
          _gib(settings.max_disk_bytes), "JETSPH_MAX_DISK_BYTES"),
     ]

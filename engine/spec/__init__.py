@@ -73,7 +73,7 @@ def json_schema() -> dict:
     return TypeAdapter(_union()).json_schema()
 
 
-_NAMED = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.+)$", re.S)
+_NAMED = re.compile(r"^([A-Za-z_][A-Za-z0-9_.]*): (.+)$", re.DOTALL)
 
 
 def _reason(e: dict) -> str:

@@ -25,7 +25,7 @@ class EstimateReport(BaseModel):
     errors: list[FieldError] = Field(description="Each exceeded cap, naming the field to change.")
 
 
-@router.post("/estimate", openapi_extra=SPEC_BODY, responses=problems(401, 413, 422))
+@router.post("/estimate", openapi_extra=SPEC_BODY, responses=problems(401, 413, 415, 422))
 async def estimate_job(request: Request, settings: deps.SettingsDep, queue: deps.QueueDep,
                        store: deps.StoreDep) -> EstimateReport:
     """Validate a scenario spec and estimate its cost; 200 even when it exceeds a cap (see `accepted`),

@@ -12,11 +12,11 @@ from jobs.queue import IdempotencyConflict, JobNotFound, JobQueue, QueueFull, St
 from jobs.store import JobStore
 from service import deps
 from service.config import Settings
+from service.estimate import measured_throughput
 from service.openapi import SPEC_BODY
 from service.problems import ProblemError
 from service.routes.responses import problems
 from service.schemas import JobDetail, JobPage, JobSummary
-from service.estimate import measured_throughput
 from service.validation import resolve_spec
 
 router = APIRouter(tags=["jobs"])
@@ -51,7 +51,7 @@ async def json_body(request: Request) -> object:
                            errors=[{"field": "(body)", "reason": str(err)}]) from None
 
 
-@router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 422, 503))
+@router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 415, 422, 503))
 async def submit_job(request: Request, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
                      store: deps.StoreDep, idempotency_key: IdempotencyKey = None) -> JobDetail:
     """Validate a scenario spec, check it against the service's caps and queue it; 202 with the job, its

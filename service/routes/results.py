@@ -3,7 +3,6 @@ their media types. Only known names are looked up, so nothing outside the job fo
 from __future__ import annotations
 
 from pathlib import Path
-
 from typing import Annotated
 
 from fastapi import APIRouter

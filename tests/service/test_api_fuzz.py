@@ -32,8 +32,8 @@ schema = schemathesis.pytest.from_fixture("api_schema")
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.function_scoped_fixture])
 def test_openapi_fuzz_finds_no_server_error(case):
     # Excluded: schema-valid specs may still get 422 (cross-field rules such as output_interval <= end_time,
-    # and the service's caps, are not expressible in JSON Schema); and the engine's specs validate in
-    # pydantic's lax mode, which accepts some schema-violating values (false as 0.0).
+    # and the service's caps, are not expressible in JSON Schema), and negative data rejection stays off
+    # as before.
     case.call_and_validate(headers={"X-API-Key": KEY}, timeout=10,
                           excluded_checks=[schemathesis.checks.positive_data_acceptance,
                                            schemathesis.checks.negative_data_rejection])

@@ -10,7 +10,7 @@ import pytest
 from engine.spec import apply_overrides, parse_spec, read_spec_file
 from engine.spec.examples import example_path
 from engine.warmup import WARMUP_RUNS
-from jobs.models import Lease, JobState
+from jobs.models import JobState, Lease
 from jobs.queue import JobQueue
 from jobs.store import JobStore
 from service.estimate import SAMPLES_PER_OUTPUT, estimate, measured_throughput
