@@ -39,24 +39,24 @@ def limit_errors(spec: ScenarioBase, est: SpecEstimate, settings: Settings) -> l
     """Each cap the spec exceeds, as (field to change, reason naming the estimate and the setting)."""
     memory_field = "output_interval" if 2 * est.series_bytes > est.memory_bytes else "particle_spacing"
     checks = [  # (over the cap, field, what is estimated, the cap, setting)
-        (spec.end_time > settings.max_end_time, "end_time", f"{spec.end_time} s simulated",
+        (spec.end_time > settings.max_end_time, "end_time", f"the simulated time of {spec.end_time} s",
          f"{settings.max_end_time} s", "JETSPH_MAX_END_TIME"),
-        (est.particles > settings.max_particles, "particle_spacing", f"about {est.particles} particles",
+        (est.particles > settings.max_particles, "particle_spacing", f"the particle count of about {est.particles}",
          f"{settings.max_particles}", "JETSPH_MAX_PARTICLES"),
-        (est.outputs > settings.max_outputs, "output_interval", f"{est.outputs} snapshots",
+        (est.outputs > settings.max_outputs, "output_interval", f"the snapshot count of {est.outputs}",
          f"{settings.max_outputs}", "JETSPH_MAX_OUTPUTS"),
-        (est.samples > settings.max_samples, "output_interval", f"{est.samples} time-series rows",
+        (est.samples > settings.max_samples, "output_interval", f"the time-series row count of {est.samples}",
          f"{settings.max_samples}", "JETSPH_MAX_SAMPLES"),
-        (est.steps > settings.max_steps, "end_time", f"about {est.steps} time steps (dt = {est.dt_s:.3g} s)",
-         f"{settings.max_steps}", "JETSPH_MAX_STEPS"),
-        (est.wall_s > settings.max_wall_s, "end_time", (f"about {est.wall_s:.3g} s of stepping "
+        (est.steps > settings.max_steps, "end_time", (f"the step count of about {est.steps} "
+         f"(dt = {est.dt_s:.3g} s)"), f"{settings.max_steps}", "JETSPH_MAX_STEPS"),
+        (est.wall_s > settings.max_wall_s, "end_time", (f"the stepping wall time of about {est.wall_s:.3g} s "
          f"at {est.throughput:.3g} particle-steps/s"), f"{settings.max_wall_s} s", "JETSPH_MAX_WALL_S"),
-        (est.memory_bytes > settings.max_memory_bytes, memory_field, f"about {_gib(est.memory_bytes)} of memory",
+        (est.memory_bytes > settings.max_memory_bytes, memory_field, f"the memory of about {_gib(est.memory_bytes)}",
          _gib(settings.max_memory_bytes), "JETSPH_MAX_MEMORY_BYTES"),
-        (est.disk_bytes > settings.max_disk_bytes, "output_interval", f"about {_gib(est.disk_bytes)} of files",
-         _gib(settings.max_disk_bytes), "JETSPH_MAX_DISK_BYTES"),
+        (est.disk_bytes > settings.max_disk_bytes, "output_interval",
+         f"the file size of about {_gib(est.disk_bytes)}", _gib(settings.max_disk_bytes), "JETSPH_MAX_DISK_BYTES"),
     ]
-    return [{"field": field, "reason": f"{what} exceed the cap of {cap} ({setting})"}
+    return [{"field": field, "reason": f"{what} exceeds the cap of {cap} ({setting})"}
             for over, field, what, cap, setting in checks if over]
 
 

@@ -195,3 +195,9 @@ def test_host_check_applies_before_body_checks(api):
     response = httpx.post(f"{str(api.base_url).rstrip('/')}/v1/jobs", content=b"x", headers={"host": "evil.example",
                                                                              "content-type": "text/plain"})
     assert response.status_code == 400
+
+
+def test_a_method_an_api_path_lacks_is_405_not_the_web_pages_404(api):
+    response = api.get("/v1/estimate")
+    assert _problem(response, 405) and response.headers["allow"] == "POST"
+    _problem(api.get("/v1/no-such-route"), 404)
