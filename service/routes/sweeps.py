@@ -10,6 +10,7 @@ from pydantic import BaseModel, Field
 from starlette.concurrency import run_in_threadpool
 
 from jobs.queue import JobQueue, QueueFull
+from jobs.store import JobStore
 from jobs.sweeps import (
     DEFAULT_MAX_POINTS,
     Parameter,
@@ -23,6 +24,7 @@ from jobs.sweeps import (
 )
 from service import deps
 from service.config import Settings
+from service.estimate import measured_throughput
 from service.problems import ProblemError
 from service.routes.responses import problems
 from service.validation import resolve_spec
@@ -58,11 +60,12 @@ def max_points() -> int:
         return DEFAULT_MAX_POINTS
 
 
-def _create(body: SweepRequest, settings: Settings, queue: JobQueue) -> dict[str, Any]:
+def _create(body: SweepRequest, settings: Settings, queue: JobQueue, store: JobStore) -> dict[str, Any]:
+    throughput = measured_throughput(queue, store)
     try:
         sweep = create_sweep(queue, body.base, [Parameter(p.path, p.values) for p in body.parameters],
                              mode=body.mode, metrics=body.metrics, title=body.title, max_points=max_points(),
-                             resolve=lambda data: resolve_spec(data, settings)[0], max_attempts=settings.max_attempts,
+                             resolve=lambda data: resolve_spec(data, settings, throughput)[0], max_attempts=settings.max_attempts,
                              max_active=settings.max_queue)
     except SweepError as err:
         raise ProblemError(422, str(err), errors=err.errors) from None
@@ -82,7 +85,7 @@ def _sweep(sweep_id: str, queue: JobQueue):
 async def submit_sweep(body: SweepRequest, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
                        store: deps.StoreDep) -> dict[str, Any]:
     """Validate every point and queue one job per point; 202 with the sweep and its `Location`."""
-    sweep_id = await run_in_threadpool(_create, body, settings, queue)
+    sweep_id = await run_in_threadpool(_create, body, settings, queue, store)
     response.headers["Location"] = f"/v1/sweeps/{sweep_id}"
     return sweep_status(queue, _sweep(sweep_id, queue), store.folder)
 
