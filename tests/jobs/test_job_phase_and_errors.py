@@ -83,3 +83,15 @@ def test_an_engine_error_is_one_clean_sentence_and_the_traceback_stays_with_the_
     with caplog.at_level(logging.ERROR, logger="jetsph.worker"):
         supervisor._log_traceback(task.job_id)
     assert "Traceback" in caplog.text and task.job_id in caplog.text
+
+
+def test_a_child_on_a_cold_cache_reports_compiling_and_a_cancel_then_ends_it_at_once(tmp_path, tiny_spec,
+                                                                                        monkeypatch):
+    monkeypatch.setenv("JETSPH_NUMBA_CACHE_ROOT", str(tmp_path / "cold-cache"))  # nothing compiled yet
+    execution = LocalExecutor(tmp_path / "cache").start(_task(tmp_path, tiny_spec()))
+    poll(lambda: (p := execution.progress()) and p.phase == "compiling", 120, "the child to report compiling")
+    assert execution.progress().step == 0
+    execution.stop()  # SIGTERM in the middle of a compilation of about a minute
+    outcome = execution.wait(10)
+    assert outcome is not None, "the child did not end within 10 s of SIGTERM while compiling"
+    assert outcome.status == "interrupted" and execution.proc.returncode == 0
