@@ -32,14 +32,20 @@ def parser() -> argparse.ArgumentParser:
 
 
 def warn_if_exposed(settings: Settings) -> bool:
-    """Log a warning when the service listens beyond loopback without an API key; True when it warned."""
+    """Log a warning when the service listens beyond loopback without an API key, or on every interface
+    with no host names allowed (remote clients' Host headers would all get 400); True when it warned."""
+    log = logging.getLogger("jetsph.service")
+    warned = False
     if settings.beyond_loopback and settings.api_key is None:
-        logging.getLogger("jetsph.service").warning(
-            "serving on %s without an API key: anyone who can reach this port can submit and cancel jobs and "
-            "read results; set JETSPH_API_KEY (and JETSPH_ALLOWED_HOSTS to the host names clients use)",
-            settings.host)
-        return True
-    return False
+        log.warning("serving on %s without an API key: anyone who can reach this port can submit and cancel jobs "
+                    "and read results; set JETSPH_API_KEY (and JETSPH_ALLOWED_HOSTS to the host names clients use)",
+                    settings.host)
+        warned = True
+    if settings.host in ("0.0.0.0", "::") and not settings.allowed_hosts:
+        log.warning("listening on every interface but answering only Host names %s; set JETSPH_ALLOWED_HOSTS to "
+                    "the names remote clients use", ", ".join(settings.served_hosts))
+        warned = True
+    return warned
 
 
 def main(argv: list[str]) -> int:

@@ -45,8 +45,12 @@ def test_serving_beyond_loopback_without_a_key_warns(caplog):
     with caplog.at_level(logging.WARNING, logger="jetsph.service"):
         assert service.cli.warn_if_exposed(Settings(host="0.0.0.0"))
     assert "JETSPH_API_KEY" in caplog.text and "0.0.0.0" in caplog.text
-    assert not service.cli.warn_if_exposed(Settings(host="0.0.0.0", api_key="k"))
+    assert not service.cli.warn_if_exposed(Settings(host="0.0.0.0", api_key="k", allowed_hosts="jets.example"))
     assert not service.cli.warn_if_exposed(Settings(host="127.0.0.1"))
+    caplog.clear()
+    with caplog.at_level(logging.WARNING, logger="jetsph.service"):
+        assert service.cli.warn_if_exposed(Settings(host="0.0.0.0", api_key="k"))  # with a key, no host names
+    assert "JETSPH_ALLOWED_HOSTS" in caplog.text and "without an API key" not in caplog.text
 
 
 def test_serve_help_names_the_api_key_and_the_caps():
