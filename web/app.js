@@ -155,16 +155,12 @@ function classify(prop, root) {
   return { kind, nullable, s };
 }
 
-const ADVANCED = new Set(["numerics", "gravity", "water_sound_speed", "repulsion_strength", "repulsion_range",
-  "wall_layers", "discharge_coefficient", "prefill_column", "jet_duration", "rock_overrides", "probes",
-  "symmetry_planes", "domain"]);
-
 function buildFields(schema, root, prefix, container, required) {
   for (const [name, prop] of Object.entries(schema.properties || {})) {
     const path = prefix ? `${prefix}.${name}` : name;
     const c = classify(prop, root);
     if (c.kind === "const") continue;
-    const target = !prefix && ADVANCED.has(name) ? container.advanced : container.main;
+    const target = !prefix && prop["x-advanced"] ? container.advanced : container.main;  // the spec marks advanced fields
     if (c.kind === "list") { target.append(listEditor(name, path, c, root)); continue; }
     if (c.kind === "object") {
       const fs = h("fieldset", { class: "group", "data-path": path, "data-nullable": c.nullable ? "1" : null });

@@ -15,6 +15,10 @@ def _tagged(default: str, field: str, *models: type) -> object:
 
 
 class Frozen(BaseModel):
-    """Base for every spec model: immutable, unknown fields rejected."""
+    """Base for every spec model: immutable, unknown fields rejected, numbers strict and finite.
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    Strict: a number field takes a JSON/TOML number only (an int for a float is fine), never a string
+    ("0.001") or a bool (true); finite: Infinity and NaN are refused, so no value fails later in the engine.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid", strict=True, allow_inf_nan=False)

@@ -5,15 +5,16 @@ plane, so every vector in a 2D spec has two components (x, z); 3D vectors have t
 """
 from __future__ import annotations
 
-from typing import Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
-from pydantic import ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, Strict, model_validator
 
 from engine.spec.base import Frozen, _tagged
 from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, Material
 from engine.spec.presets import PRESETS, preset
 
-Vector = tuple[float, ...]
+Vector = Annotated[tuple[float, ...], Strict(False)]
+"""A point or vector; a JSON/TOML array becomes the tuple (its items stay strict numbers)."""
 ADVANCED = {"x-advanced": True}  # json_schema_extra of a field that forms show under "advanced"
 
 
