@@ -79,17 +79,22 @@ def test_dam_break_2d_front():
     check(front_positions(spec))
 
 
-def dam_break_3d_spec(n: int = 12, width: int = 3):
-    """dam_break_3d at L / dx = n with a slab `width` particles wide and 3-layer walls moved to match."""
+def dam_break_3d_overrides(n: int, width: int) -> list[str]:
+    """Overrides of dam_break_3d for L / dx = n, a slab `width` particles wide and 3-layer walls moved to match."""
     dx = L / n
     w, t, top, x_end = width * dx, 3 * dx, 2.25 * L, 4 * L
-    return load_spec(example_path("dam_break_3d"), [
-        f"particle_spacing={dx}", "end_time=0.26", "output_interval=0.26",
-        f"bodies.0.upper=[{L}, {w}, {2 * L}]",
+    return [
+        f"particle_spacing={dx}", f"bodies.0.upper=[{L}, {w}, {2 * L}]",
         f"walls.0.lower=[{-t}, 0.0, {-t}]", f"walls.0.upper=[{x_end + t}, {w + t}, 0.0]",
         f"walls.1.lower=[{-t}, 0.0, 0.0]", f"walls.1.upper=[0.0, {w + t}, {top}]",
         f"walls.2.lower=[{x_end}, 0.0, 0.0]", f"walls.2.upper=[{x_end + t}, {w + t}, {top}]",
-        f"walls.3.lower=[0.0, {w}, 0.0]", f"walls.3.upper=[{x_end}, {w + t}, {top}]"])
+        f"walls.3.lower=[0.0, {w}, 0.0]", f"walls.3.upper=[{x_end}, {w + t}, {top}]"]
+
+
+def dam_break_3d_spec(n: int = 12, width: int = 3):
+    """dam_break_3d at L / dx = n (see dam_break_3d_overrides) to T = 3."""
+    return load_spec(example_path("dam_break_3d"),
+                     [*dam_break_3d_overrides(n, width), "end_time=0.26", "output_interval=0.26"])
 
 
 def test_dam_break_3d_front():

@@ -1,0 +1,53 @@
+"""Every shipped example (`jetsph examples`) runs to its own end_time, coarsened.
+
+Only the particle spacing is coarsened (end_time and output_interval stay the example's own), so a run
+that stops early (`escaped`, `nan`, ...) fails here. COARSEN gives the factor on particle_spacing per
+example; dam_break_3d also needs its walls moved to stay 3 layers thick and its slab narrowed (the
+physics test's overrides, at L / dx = 10 and 3 particles across: 2x its dx). Measured on 2 shared
+cores with warm Numba caches: about 1.5 minutes for all of them together.
+"""
+from __future__ import annotations
+
+import pytest
+from test_dambreak import dam_break_3d_overrides
+
+from engine.runner import run_scenario
+from engine.spec import load_spec
+from engine.spec.examples import example_path, list_examples
+
+pytestmark = pytest.mark.slow  # minutes of simulation (still run in CI)
+
+COARSEN = {  # example -> factor on its particle_spacing [-]
+    "dam_break_2d": 4.0,  # L / dx = 10
+    "elastic_bar_2d": 2.0,
+    "hydrostatic_tank_2d": 2.0,
+    "tiny_tank_2d": 1.0,  # already tiny
+    "waterjet_2d": 2.0,  # 2.5 particles across the half nozzle
+    "waterjet_saturated_2d": 2.0,
+    "waterjet_saturated_3d": 2.0,
+}
+SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=10, width=3)}  # 2x the example's dx, walls moved
+
+
+def coarse_spec(name: str):
+    """The example with its particle spacing coarsened (COARSEN or SPECIAL); end_time unchanged."""
+    path = example_path(name)
+    if name in SPECIAL:
+        return load_spec(path, SPECIAL[name])
+    fine = load_spec(path)
+    return load_spec(path, [f"particle_spacing={fine.particle_spacing * COARSEN[name]!r}"])
+
+
+def test_every_example_has_a_coarsening():
+    assert sorted({*COARSEN, *SPECIAL}) == list_examples()
+
+
+@pytest.mark.parametrize("name", list_examples())
+def test_example_runs_to_its_end_time(name: str, tmp_path):
+    spec = coarse_spec(name)
+    assert spec.end_time == load_spec(example_path(name)).end_time
+    result = run_scenario(spec, tmp_path)
+    run = result.metrics["run"]
+    assert (result.status, result.reason) == ("done", ""), f"{name}: stopped at {run['simulated_time_s']:.4g} s"
+    assert run["simulated_time_s"] == pytest.approx(spec.end_time, rel=1e-9)
+    assert (tmp_path / "metrics.json").is_file()
