@@ -1,15 +1,19 @@
 """Crater metrics of a waterjet run, from the final particle state (host-side NumPy, not jitted).
 
-Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in 2D, sqrt(x^2 + y^2) in 3D):
+Definitions (the jet axis is x = 0 (, y = 0); r = |x| in 2D, sqrt(x^2 + y^2) in 3D; the rock surface is the top
+edge z_top of the rock lattice's top row, z0 max + dx/2: z = 0 when rock_depth is a whole number of spacings,
+up to dx/2 lower on a coarse lattice that does not fit the block, so every metric below is measured from the
+rock that is there, at any resolution):
 - a rock particle is REMOVED when it has failed AND its distance from its initial position exceeds
   REMOVAL_DISPLACEMENT x dx (half a spacing: it has left its lattice site, so its volume is no longer
   rock in place). A failed particle still sitting in its site counts as failed, not removed: paper 000
   reports the hole left once fractured particles are ejected, and the repulsion is what ejects them.
 - the crater is the set of initial lattice cells (dx^dim each) of removed particles;
-- depth on the axis: deepest bottom edge (-z0 + dx/2) of a removed cell with r0 < dx (the axis column);
+- depth on the axis: deepest bottom edge (z_top - z0 + dx/2) of a removed cell with r0 < dx (the axis column);
 - crater profile: for radial bins of width dx, the deepest bottom edge of removed cells in the bin
   (0 where none), written as crater_profile.csv (radius_m = bin centre, depth_m);
-- entrance diameter: 2 x (outer edge r0 + dx/2 of the farthest removed cell in the top layer z0 > -dx);
+- entrance diameter: 2 x (outer edge r0 + dx/2 of the farthest removed cell in the top layer, the lattice's
+  top row z0 > z_top - dx);
 - equivalent entrance diameter: the diameter of the opening with the same removed top-layer area (3D: a
   circle of area 4 N_top dx^2, so 4 dx sqrt(N_top / pi); 2D: the removed width 2 N_top dx). It counts every
   removed top-layer cell, so it moves smoothly with the crater instead of in whole-cell steps of its
@@ -20,7 +24,12 @@ Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in
   rock block is the one simulated, so the ratio depends on the block size, as in the paper);
 - depth/diameter ratio: depth on the axis / entrance diameter (> 1 columnar, < 1 bowl-shaped);
 - peak impact pressure: largest Shepard-interpolated pressure at the impact point (0, 0, 0) over the
-  time series (sampled 20 times per output interval).
+  time series (sampled 20 times per output interval);
+- resolution: cells across the nozzle (d / dx) and the crater's depth and entrance in cells; a
+  `resolution_warning` says why the crater numbers mean little when the nozzle has fewer than
+  MIN_CELLS_ACROSS_NOZZLE cells across (the shipped waterjet examples have 10) or a crater is under
+  MIN_CRATER_CELLS cells deep or wide (one cell more or less is then a large step) or its entrance spans
+  the whole block (it is bounded by the block, not by the jet); null otherwise.
 """
 from __future__ import annotations
 
@@ -32,6 +41,8 @@ from engine.io.files import write_csv
 from engine.particles.fields import DYNAMIC, OUTFLOW
 
 REMOVAL_DISPLACEMENT = 0.5  # removed: failed and moved more than this many spacings from its site [-]
+MIN_CELLS_ACROSS_NOZZLE = 10  # fewer: the jet and its crater are not resolved [-]
+MIN_CRATER_CELLS = 3  # a crater shallower or narrower than this many cells is a staircase of a few cells [-]
 
 
 def stress_invariants(pressure: np.ndarray, sdev: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -57,19 +68,20 @@ def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension:
     """Depth, entrance diameter, volume and profile from the initial positions of removed particles."""
     r0 = np.abs(pos0[:, 0]) if dimension == 2 else np.hypot(pos0[:, 0], pos0[:, 1])
     z0 = pos0[:, 2]
-    bottom = -z0 + 0.5 * dx
+    z_top = float(z0.max()) + 0.5 * dx if len(z0) else 0.0  # the rock surface (module docstring)
+    bottom = z_top - z0 + 0.5 * dx
     n_bins = max(int(np.ceil(r0.max() / dx)), 1) if len(r0) else 1
     bins = np.minimum((r0 / dx).astype(int), n_bins - 1)
     profile = np.zeros(n_bins)
     np.maximum.at(profile, bins[removed], bottom[removed])
-    top = removed & (z0 > -dx)
+    top = removed & (z0 > z_top - dx)
     diameter = 2.0 * float((r0[top] + 0.5 * dx).max()) if top.any() else 0.0
     n_top = int(top.sum())
     equivalent = 4.0 * dx * float(np.sqrt(n_top / np.pi)) if dimension == 3 else 2.0 * n_top * dx
     depth = float(profile[0])
     mirror = 2.0 if dimension == 2 else 4.0
     return {"depth_m": depth, "entrance_diameter_m": diameter, "entrance_equivalent_diameter_m": equivalent,
-            "volume": mirror * float(removed.sum()) * dx ** dimension,
+            "volume": mirror * float(removed.sum()) * dx ** dimension, "surface_z_m": z_top,
             "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
 
 
@@ -113,7 +125,27 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "counts_are_for": "the simulated half (2D) / quarter (3D) model; lengths, volume and ratio for the full jet",
         "removal_rule": f"failed and displaced > {REMOVAL_DISPLACEMENT} dx from the initial position",
         "saturation": _saturation_facts(sim, rock, intact),
+        **resolution_facts(spec.nozzle_diameter, dx, geom, int(removed.sum()), spec.resolved_rock_width),
     }
+
+
+def resolution_facts(nozzle_diameter: float, dx: float, geom: dict, removed: int, block_width: float) -> dict:
+    """How many cells resolve the jet and the crater, and a warning when too few do or the crater reaches
+    the block's sides (module docstring); lengths [m]."""
+    across = nozzle_diameter / dx
+    deep, wide = geom["depth_m"] / dx, geom["entrance_diameter_m"] / dx
+    reasons = []
+    if across < MIN_CELLS_ACROSS_NOZZLE - 1e-9:
+        reasons.append(f"{across:.3g} cells across the nozzle (under {MIN_CELLS_ACROSS_NOZZLE}): the jet and "
+                       "its crater are not resolved")
+    if removed and min(deep, wide) < MIN_CRATER_CELLS:
+        reasons.append(f"the crater is {deep:.3g} cells deep and {wide:.3g} wide (under {MIN_CRATER_CELLS}): "
+                       "its sizes move in whole-cell steps")
+    if geom["entrance_diameter_m"] >= block_width - dx:
+        reasons.append("the entrance spans the whole block: the crater is bounded by the block's sides")
+    return {"resolution": {"cells_across_nozzle": across, "crater_cells_deep": deep, "crater_cells_wide": wide,
+                           "rock_surface_z_m": geom["surface_z_m"]},
+            "resolution_warning": "; ".join(reasons) or None}
 
 
 def _saturation_facts(sim, rock: np.ndarray, intact: np.ndarray) -> dict:

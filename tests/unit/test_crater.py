@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from engine.analysis.crater import crater_geometry, removed_mask, stress_invariants
+from engine.analysis.crater import crater_geometry, removed_mask, resolution_facts, stress_invariants
 
 
 def _lattice(nx=6, nz=5):
@@ -32,6 +32,39 @@ def test_columnar_crater_geometry():
     assert g["entrance_equivalent_diameter_m"] == 4.0  # two removed top-layer half-model cells, mirrored
     assert g["volume"] == 2.0 * 4  # four half-model cells, mirrored
     assert list(g["profile_depth_m"][:3]) == [3.0, 1.0, 0.0]
+
+
+def test_metrics_agree_on_a_lattice_that_does_not_fit_the_block():
+    """A coarse lattice whose top row sits at z0 = -dx (the block depth is not a whole number of spacings,
+    so the surface z_top is dx/2 below z = 0): the same crater as test_columnar_crater_geometry, shifted
+    down by dx/2, has the same depth, entrance and volume; measured from z = 0 instead, its top row would
+    not count as the entrance (entrance 0 under a crater 3.5 cells deep)."""
+    pos0 = _lattice()
+    removed = ((pos0[:, 0] < 1.0) & (pos0[:, 2] > -3.0)) | ((pos0[:, 0] < 2.0) & (pos0[:, 2] > -1.0))
+    fitted = crater_geometry(pos0, removed, 1.0, 2)
+    shifted = crater_geometry(pos0 - [0.0, 0.0, 0.5], removed, 1.0, 2)
+    assert shifted["surface_z_m"] == -0.5 and fitted["surface_z_m"] == 0.0
+    for key in ("depth_m", "entrance_diameter_m", "entrance_equivalent_diameter_m", "volume"):
+        assert shifted[key] == fitted[key] > 0.0, key
+    assert list(shifted["profile_depth_m"]) == list(fitted["profile_depth_m"])
+
+
+def test_resolution_warning():
+    """Cells across the nozzle and in the crater; a warning for a coarse jet, a crater of a few cells or one
+    as wide as the block, none for a resolved one (dx = 0.1 mm, 1 mm nozzle, crater 5 x 20 cells)."""
+    geom = {"depth_m": 5.0e-4, "entrance_diameter_m": 2.0e-3, "surface_z_m": 0.0}
+    fine = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=8.0e-3)
+    assert fine["resolution_warning"] is None
+    assert fine["resolution"]["cells_across_nozzle"] == pytest.approx(10.0)
+    assert fine["resolution"]["crater_cells_deep"] == pytest.approx(5.0)
+    coarse = resolution_facts(1.0e-3, 2.0e-4, geom, removed=10, block_width=4.0e-3)
+    assert "5 cells across the nozzle" in coarse["resolution_warning"]
+    shallow = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 2.0e-4}, removed=4, block_width=8.0e-3)
+    assert "2 cells deep" in shallow["resolution_warning"]
+    wide = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=2.0e-3)
+    assert "whole block" in wide["resolution_warning"]
+    assert resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0, "entrance_diameter_m": 0.0}, removed=0,
+                            block_width=8.0e-3)["resolution_warning"] is None  # no crater: nothing to resolve
 
 
 def test_equivalent_entrance_counts_area_not_the_farthest_cell():
