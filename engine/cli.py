@@ -23,6 +23,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="override a spec field (value parsed as JSON); repeatable")
     run.add_argument("--resume", type=Path, metavar="DIR", help="continue a stopped run from its checkpoint")
     run.add_argument("--render", action="store_true", help="write off-screen images to DIR/images/")
+    run.add_argument("--animation", action="store_true",
+                     help="also write DIR/images/animation.gif, one frame per snapshot (implies --render)")
     sub.add_parser("schema", help="print the scenario JSON Schema")
     ex = sub.add_parser("examples", help="list shipped examples, or write one")
     ex.add_argument("name", nargs="?")
@@ -101,7 +103,8 @@ def _run(args) -> int:
     reporter = _Reporter(spec.end_time)
     try:
         result = run_scenario(spec, out_dir, progress=reporter, should_stop=lambda: stop["requested"],
-                              resume=args.resume is not None, render=args.render)
+                              resume=args.resume is not None, render=args.render,
+                              animation=args.animation)
     finally:
         reporter.close()
         signal.signal(signal.SIGINT, previous)

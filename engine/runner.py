@@ -104,8 +104,11 @@ class _Outputs:
 
 def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallback | None = None,
                  should_stop: StopCallback | None = None, resume: bool = False,
-                 render: bool = False) -> RunResult:
-    """Simulate `spec` into `out_dir`; never raises for instability (status "unstable" instead)."""
+                 render: bool = False, animation: bool = False) -> RunResult:
+    """Simulate `spec` into `out_dir`; never raises for instability (status "unstable" instead).
+
+    `render` writes images/*.png after the run; `animation` also images/animation.gif (one frame per
+    snapshot; implies `render`)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     started = wallclock.perf_counter()
@@ -162,18 +165,18 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
         "resolved": state.resolved,
         "scenario": scenario_metrics(spec, sim, outputs.rows, outputs.columns, out_dir),
     }
-    if render:
-        metrics["images"] = _render(out_dir, spec, state.materials.names)
+    if render or animation:
+        metrics["images"] = _render(out_dir, spec, state.materials.names, animation)
     write_json(out_dir / "metrics.json", metrics)
     return RunResult(status=status, reason=reason, metrics=metrics, out_dir=out_dir)
 
 
-def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...]) -> dict:
-    from engine.io.render import RenderError, render_images
+def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...], animation: bool) -> dict:
+    from engine.io.render import RenderError, mirror_planes, render_images
 
     try:
         paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.dimension,
-                              material_names=material_names)
+                              material_names=material_names, mirror=mirror_planes(spec), animation=animation)
         return {"files": [p.name for p in paths]}
     except RenderError as exc:
         return {"error": str(exc)}

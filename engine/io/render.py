@@ -1,4 +1,4 @@
-"""Off-screen PNG images of a VTKHDF particle result.
+"""Off-screen PNG images (and an animated GIF) of a VTKHDF particle result.
 
 This is the only module of the project that imports pyvista, and it does so only
 in a child process (``python -m engine.io.render``): without a working OpenGL
@@ -6,22 +6,32 @@ stack VTK kills its process (segfault) instead of raising, so the parent turns a
 dead or failing child into a :class:`RenderError`. Headless machines need EGL and
 Mesa (Debian: ``libegl1 libegl-mesa0 libgl1-mesa-dri``; see ``.ci/setup-system``).
 
-Images (window 1200 x 900, white background, lengths in metres):
+Every image frames the region of interest (see :func:`_region_of_interest`: the
+crater where rock failed, else the bulk of the moving particles) and fills it;
+a half or quarter model is mirrored about its symmetry planes into the full
+picture; particles are square splats one spacing wide (they tile the lattice, so
+a field reads as a continuous map); lengths are in mm when the region is under
+200 mm across, else in m; colour bars name their quantity and unit; fonts scale
+with the window (readable at 400 px wide). Images (window 1200 x 900, white):
 
 * ``cross_section.png`` - the vertical x-z plane through the axis (y = 0), seen
   along +y, coloured by ``material_id``, failed particles (``failed == 1``) in red;
-* ``view_3d.png`` - isometric view of all particles coloured by ``color_by``;
+* ``view_3d.png`` - isometric view of the particles coloured by ``color_by``;
 * ``velocity.png`` - the cross-section coloured by the velocity magnitude
   (only when the result has a ``velocity`` array);
 * ``failure_map.png`` - how the crater grew: the particles of every material that
   has a failed particle, drawn at their INITIAL positions (section y0 = 0), failed
   ones coloured by failure time [us], intact ones in grey (only when the result has
-  ``failed``, ``failure_time`` and ``initial_position`` and something failed).
+  ``failed``, ``failure_time`` and ``initial_position`` and something failed);
+* ``animation.gif`` (on request) - one frame per snapshot of the cross-section,
+  in the final step's frame and colour range: by material where rock failed, else
+  by velocity magnitude (ANIMATION_SIZE pixels, ANIMATION_FRAME_S per frame).
 """
 from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 import re
 import signal
@@ -30,12 +40,14 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
-from engine.particles.fields import WALL
+from engine.particles.fields import PORE_WATER, WALL
 
-__all__ = ["RenderError", "render_images", "rendering_available"]
+__all__ = ["RenderError", "mirror_planes", "render_images", "rendering_available"]
 
 GL_PACKAGES = ("libegl1", "libegl-mesa0", "libgl1-mesa-dri")
 WINDOW_SIZE = (1200, 900)
+ANIMATION_SIZE = (720, 540)  # frames of animation.gif [px]
+ANIMATION_FRAME_S = 0.25  # display time of one frame [s]
 RENDER_TIMEOUT_S = 600.0
 PROBE_TIMEOUT_S = 120.0
 
@@ -48,7 +60,7 @@ _UNAVAILABLE = ("off-screen rendering unavailable: install " + " ".join(GL_PACKA
 MATERIAL_COLORS = ("#1f77b4", "#8c564b", "#7f7f7f", "#bcbd22", "#17becf", "#9467bd", "#2ca02c",
                    "#e377c2", "#ff7f0e", "#393b79")
 FAILED_COLOR = "#d62728"
-WALL_COLOR = "#d9d9d9"
+WALL_COLOR = "#bdbdbd"  # also the legend text of walls: light, but readable on white
 
 
 
@@ -58,8 +70,9 @@ class RenderError(RuntimeError):
 
 # == parent side (no pyvista, no VTK) ===========================================================
 def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: int = -1,
-                  color_by: str = "material_id", material_names: Sequence[str] = ()) -> list[Path]:
-    """Render PNG images of one step of a result file.
+                  color_by: str = "material_id", material_names: Sequence[str] = (),
+                  mirror: Sequence[tuple[int, float]] = (), animation: bool = False) -> list[Path]:
+    """Render PNG images of one step of a result file (and, on request, an animation of all steps).
 
     Parameters
     ----------
@@ -75,13 +88,18 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
         Point array colouring ``view_3d.png`` (vectors are shown by magnitude).
     material_names
         Names by material id for the legends (ids are shown where missing).
+    mirror
+        Symmetry planes (axis index 0/1/2, position [m]) to mirror the particles about, so a
+        half or quarter model shows as the full one (see :func:`mirror_planes`).
+    animation
+        Also write ``animation.gif``: one frame per step of the file.
 
     Returns
     -------
     list of Path
         The images written: ``cross_section.png``, ``view_3d.png``, ``velocity.png``
         when the result has a ``velocity`` array, ``failure_map.png`` when it records
-        failures (see the module docstring).
+        failures, ``animation.gif`` when asked for (see the module docstring).
 
     Raises
     ------
@@ -97,9 +115,18 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
     images_dir.mkdir(parents=True, exist_ok=True)
     request = {"result": str(result_h5), "images_dir": str(images_dir), "dimension": int(dimension),
                "step": int(step), "color_by": str(color_by), "window_size": list(WINDOW_SIZE),
-               "material_names": [str(name) for name in material_names]}
+               "material_names": [str(name) for name in material_names],
+               "mirror": [[int(a), float(c)] for a, c in mirror], "animation": bool(animation)}
     reply = _run_child(["render", json.dumps(request)], timeout=RENDER_TIMEOUT_S)
     return [Path(p) for p in reply["images"]]
+
+
+def mirror_planes(spec) -> list[tuple[int, float]]:
+    """The symmetry planes of a scenario spec as (axis index, position [m]): x = 0 (and y = 0 in 3D) for
+    the half / quarter waterjet model, a custom spec's ``symmetry_planes``."""
+    if spec.scenario == "waterjet":
+        return [(0, 0.0)] + ([(1, 0.0)] if spec.dimension == 3 else [])
+    return [("xyz".index(p.axis), float(p.position)) for p in getattr(spec, "symmetry_planes", ())]
 
 
 @functools.cache
@@ -223,26 +250,117 @@ def _probe() -> str:
 
 def _render(req: dict) -> list[Path]:
     """Write the images described by a request from :func:`render_images`."""
-    from engine.io.vtkhdf import read_step, step_times
+    from engine.io.vtkhdf import step_times
 
     path, out = Path(req["result"]), Path(req["images_dir"])
     n_steps = len(step_times(path))
-    time, points, data = read_step(path, req["step"])
-    if len(points) == 0:
-        raise ValueError(f"step {req['step']} of {path} has no particles")
-    color_by = req["color_by"]
-    if color_by not in data:
-        raise ValueError(f"no point array {color_by!r} in {path} (has: {', '.join(sorted(data))})")
-    scene = _Scene(points=points, data=data, time=time, step=req["step"] % n_steps,
-                   dimension=req["dimension"], window_size=tuple(req["window_size"]),
-                   spacing=_typical_spacing(points), material_names=tuple(req.get("material_names", ())))
+    scene = _scene(req, req["step"] % n_steps)
+    if req["color_by"] not in scene.data:
+        raise ValueError(f"no point array {req['color_by']!r} in {path} (has: {', '.join(sorted(scene.data))})")
     images = [scene.cross_section(out / "cross_section.png"),
-              scene.view_3d(out / "view_3d.png", color_by)]
-    if "velocity" in data:
+              scene.view_3d(out / "view_3d.png", req["color_by"])]
+    if "velocity" in scene.data:
         images.append(scene.velocity(out / "velocity.png"))
     if scene.has_failure_history():
         images.append(scene.failure_map(out / "failure_map.png"))
+    if req.get("animation"):
+        images.append(_animation(req, scene, n_steps, out / "animation.gif"))
     return images
+
+
+def _scene(req: dict, step: int, frame: _Frame | None = None, window_size=None) -> _Scene:
+    """The scene of one step, framed by ``frame`` (default: its own region of interest)."""
+    import numpy as np
+
+    from engine.io.vtkhdf import read_step
+
+    time, points, data = read_step(Path(req["result"]), step)
+    if len(points) == 0:
+        raise ValueError(f"step {step} of {req['result']} has no particles")
+    n_simulated = len(points)
+    lattice = points[data["phase"] != PORE_WATER] if "phase" in data else points  # pores sit off-lattice
+    spacing = frame.spacing if frame is not None else _typical_spacing(lattice if len(lattice) else points)
+    points, data = _mirrored(np.asarray(points, dtype=np.float64), data, req.get("mirror", ()))
+    if frame is None:
+        frame = _Frame.fit(_region_of_interest(points, data, spacing, req["dimension"]), spacing)
+    return _Scene(points=points, data=data, time=time, step=step, dimension=req["dimension"],
+                  window_size=tuple(window_size or req["window_size"]), spacing=spacing,
+                  material_names=tuple(req.get("material_names", ())), frame=frame, n_simulated=n_simulated,
+                  mirrored=bool(req.get("mirror")))
+
+
+def _animation(req: dict, final: _Scene, n_steps: int, gif: Path) -> Path:
+    """animation.gif: every step's cross-section in one frame (the union of the steps' regions of
+    interest) and, by speed, one colour range (0 to the largest of the steps' 99th percentiles)."""
+    import numpy as np
+    from PIL import Image
+
+    scenes = [_scene(req, step, frame=final.frame, window_size=ANIMATION_SIZE) for step in range(n_steps)]
+    boxes = [_region_of_interest(s.points, s.data, final.spacing, req["dimension"]) for s in scenes]
+    frame = _Frame(np.min([b[0] for b in boxes], axis=0), np.max([b[1] for b in boxes], axis=0), final.spacing)
+    by_material = final.has_failure_history() or "velocity" not in final.data
+    images = []
+    for s in scenes:
+        s.reframe(frame)
+    limits = None if by_material else (0.0, max(s.speed_range()[1] for s in scenes))
+    for s in scenes:
+        image = s.cross_section(None) if by_material else s.velocity(None, limits=limits)
+        images.append(Image.fromarray(image).quantize(colors=255, method=Image.Quantize.MEDIANCUT))
+    images[0].save(gif, save_all=True, append_images=images[1:], duration=int(1000 * ANIMATION_FRAME_S),
+                   loop=0)
+    return gif
+
+
+def _mirrored(points, data: dict, planes) -> tuple:
+    """Points and point arrays with a mirror copy about each plane (axis, position): positions reflect,
+    other 3-vectors flip that component; scalars and tensors (shown by magnitude) are copied."""
+    import numpy as np
+
+    for axis, position in planes:
+        flipped = points.copy()
+        flipped[:, axis] = 2.0 * position - flipped[:, axis]
+        mirrored = {}
+        for name, values in data.items():
+            values = np.asarray(values)
+            copy = values.copy()
+            if values.ndim == 2 and values.shape[1] == 3:
+                copy[:, axis] = (2.0 * position - copy[:, axis]) if name.endswith("position") else -copy[:, axis]
+            mirrored[name] = np.concatenate([values, copy])
+        points, data = np.concatenate([points, flipped]), mirrored
+    return points, data
+
+
+def _region_of_interest(points, data: dict, spacing: float, dimension: int):
+    """Box (lo, hi) [m] to frame: where rock failed, the failed particles' initial positions plus a
+    quarter of their extent (at least 4 spacings) on every side; else the moving particles (no walls, nozzle buffer
+    or outflow) between their 1st and 99th percentiles, plus 2 spacings. Clipped to all particles."""
+    import numpy as np
+
+    lo_all, hi_all = points.min(axis=0), points.max(axis=0)
+    failed = np.asarray(data["failed"]).reshape(len(points), -1)[:, 0] == 1 if "failed" in data else None
+    if failed is not None and failed.any():
+        start = np.asarray(data.get("initial_position", points), dtype=np.float64)[failed]
+        lo, hi = start.min(axis=0), start.max(axis=0)
+        pad = np.maximum(0.25 * (hi - lo).max(), 4.0 * spacing)
+    else:
+        moving = np.ones(len(points), dtype=bool)
+        if "kind" in data:
+            moving = np.asarray(data["kind"]).reshape(len(points), -1)[:, 0] == 0  # DYNAMIC
+        chosen = points[moving] if moving.any() else points
+        lo, hi = np.percentile(chosen, 1.0, axis=0), np.percentile(chosen, 99.0, axis=0)
+        pad = 2.0 * spacing
+    lo, hi = lo - pad, hi + pad
+    # the section (x, z) grows to the plot's aspect ratio, so the frame is filled with particles, not paper
+    (left, bottom, right, top), (w_px, h_px) = _Scene.PLOT, WINDOW_SIZE
+    aspect = (right - left) * w_px / ((top - bottom) * h_px)
+    short, need = (2, (hi[0] - lo[0]) / aspect) if (hi[0] - lo[0]) > aspect * (hi[2] - lo[2]) else (
+        0, aspect * (hi[2] - lo[2]))
+    grow = 0.5 * (need - (hi[short] - lo[short]))
+    lo[short], hi[short] = lo[short] - grow, hi[short] + grow
+    lo, hi = np.maximum(lo, lo_all - 0.5 * spacing), np.minimum(hi, hi_all + 0.5 * spacing)
+    if dimension == 2:
+        lo[1], hi[1] = -spacing, spacing
+    return lo, hi
 
 
 def _typical_spacing(points) -> float:
@@ -273,73 +391,127 @@ def _typical_spacing(points) -> float:
     return float(np.median(dists)) if dists else (extent / 50 or 1.0)
 
 
+class _Frame:
+    """The region an image shows: a box [m], the particle spacing [m] and the length unit of the axes."""
+
+    def __init__(self, lo, hi, spacing: float):
+        import numpy as np
+
+        self.lo, self.hi, self.spacing = np.asarray(lo, float), np.asarray(hi, float), float(spacing)
+        across = float(max(self.hi[0] - self.lo[0], self.hi[2] - self.lo[2]))
+        self.scale, self.unit = (1.0e3, "mm") if across < 0.2 else (1.0, "m")
+
+    @classmethod
+    def fit(cls, box, spacing: float) -> _Frame:
+        return cls(box[0], box[1], spacing)
+
+    def contains(self, p, axes=(0, 2)):
+        """Which points lie in the box (plus half a spacing) along ``axes``."""
+        import numpy as np
+
+        half = 0.5 * self.spacing
+        return np.all([(p[:, a] >= self.lo[a] - half) & (p[:, a] <= self.hi[a] + half) for a in axes], axis=0)
+
+
 class _Scene:
     """One step's particles and the plot settings shared by the images.
 
-    Cross-sections are drawn in screen coordinates (x, z, -y): the section plane
-    becomes the x-y plane of a 2D-style plot seen from -y, so x points right and z up.
+    Cross-sections are drawn in screen coordinates (x, z, -y), scaled to the frame's length unit: the
+    section plane becomes the x-y plane of a 2D-style plot seen from -y, so x points right and z up.
+    The window has a title strip on top, the plot in PLOT (fractions of the window: left, bottom,
+    right, top) and the legend or colour bar in the column right of it.
     """
 
-    LEGEND_WIDTH = 0.2  # fraction of the window kept free for the legend / scalar bar
+    PLOT = (0.11, 0.11, 0.76, 0.88)
 
-    def __init__(self, *, points, data, time, step, dimension, window_size, spacing, material_names=()):
+    def __init__(self, *, points, data, time, step, dimension, window_size, spacing, frame, n_simulated,
+                 mirrored=False, material_names=()):
         import numpy as np
 
         self.pv = _pyvista()
         self.points, self.data, self.time, self.step = points, data, time, step
-        self.dimension, self.window_size, self.spacing = dimension, window_size, spacing
-        self.material_names = material_names
+        self.dimension, self.window_size, self.spacing, self.frame = dimension, window_size, spacing, frame
+        self.n_simulated, self.mirrored, self.material_names = n_simulated, mirrored, material_names
+        self.font = window_size[1] / 900.0  # font sizes below are for a 900 px high window
         if dimension == 2:
             self.section = np.ones(len(points), dtype=bool)
         else:  # a slab 1.5 spacings thick around the y = 0 plane
             self.section = np.abs(points[:, 1]) < 0.75 * spacing
         if not self.section.any():
             raise ValueError("no particles near the plane y = 0 for the cross-section")
+        # pore water sits between the rock particles it saturates: drawn, it would hide the rock
+        self.shown = ~(self._column("phase") == PORE_WATER) if "phase" in data else np.ones(len(points), bool)
+        self.near_plane = self.section
+        self.reframe(frame)
 
-    # -- the three images -----------------------------------------------------------------------
-    def cross_section(self, png: Path) -> Path:
+    def reframe(self, frame: _Frame) -> None:
+        """Show ``frame``: the section keeps the particles inside it."""
+        self.frame = frame
+        self.section = self.near_plane & frame.contains(self.points) & self.shown
+
+    # -- the images: each writes `png` and returns its path, or returns the pixels when png is None ------
+    def cross_section(self, png: Path | None):
         """Particles of the x-z section coloured by material, failed ones in red."""
         plotter = self._plotter()
         categories = self._categories(self.section, with_failed=True)
         for label, color, mask, lift in categories:
-            plotter.add_mesh(self._section_cloud(mask, lift=lift), color=color, **self._point_style())
+            plotter.add_mesh(self._section_cloud(self.points[mask], lift=lift), color=color, **self._splats())
         self._legend(plotter, categories)
         self._section_view(plotter)
-        self._title(plotter, "Cross-section y = 0: material")
+        self._title(plotter, "Material" + self._where())
         return self._save(plotter, png)
 
     def view_3d(self, png: Path, color_by: str) -> Path:
-        """Isometric view of all particles coloured by ``color_by``."""
-        import numpy as np
-
+        """Isometric view of the particles in the frame coloured by ``color_by``, without walls; in 3D the
+        quadrant x > 0, y < 0 facing the camera is cut away, so the two section planes show the inside."""
         plotter = self._plotter()
-        everything = np.ones(len(self.points), dtype=bool)
+        shown = self.frame.contains(self.points, axes=(0, 1, 2) if self.dimension == 3 else (0, 2))
+        shown &= self.shown
+        if "kind" in self.data:
+            shown &= self._column("kind") != WALL
+        if self.dimension == 3:
+            shown &= ~((self.points[:, 0] > 0.0) & (self.points[:, 1] < 0.0))
+        scale = self.frame.scale
         if self._is_categorical(color_by):
-            categories = self._categories(everything, with_failed=color_by == "material_id", key=color_by)
+            categories = self._categories(shown, with_failed=color_by == "material_id", key=color_by)
             for label, color, mask, _ in categories:
-                plotter.add_mesh(self.pv.PolyData(self.points[mask]), color=color, **self._point_style())
+                plotter.add_mesh(self.pv.PolyData(scale * self.points[mask]), color=color, **self._spheres())
             self._legend(plotter, categories)
         else:
             values, title = self._scalar(color_by)
-            cloud = self.pv.PolyData(self.points)
-            cloud[title] = values
-            plotter.add_mesh(cloud, scalars=title, cmap="viridis", scalar_bar_args=self._bar_args(title),
-                             **self._point_style())
-        self._iso_view(plotter)
-        self._title(plotter, "Particles coloured by " + ("material" if color_by == "material_id" else color_by))
+            cloud = self.pv.PolyData(scale * self.points[shown])
+            cloud[title] = values[shown]
+            plotter.add_mesh(cloud, scalars=title, cmap="viridis", clim=_robust_range(values[shown]),
+                             scalar_bar_args=self._bar_args(title), **self._spheres())
+        self._iso_view(plotter, scale * self.points[shown] if shown.any() else scale * self.points)
+        what = "Material" if color_by == "material_id" else color_by.replace("_", " ").capitalize()
+        self._title(plotter, what + self._where(section=False))
         return self._save(plotter, png)
 
-    def velocity(self, png: Path) -> Path:
-        """The x-z section coloured by the velocity magnitude."""
+    def velocity(self, png: Path | None, limits: tuple[float, float] | None = None):
+        """The x-z section coloured by the speed (velocity magnitude), within ``limits`` [m/s] if given;
+        walls in grey."""
+        import numpy as np
+
         plotter = self._plotter()
         values, title = self._scalar("velocity")
-        cloud = self._section_cloud(self.section)
-        cloud[title] = values[self.section]
-        plotter.add_mesh(cloud, scalars=title, cmap="turbo", scalar_bar_args=self._bar_args(title),
-                         **self._point_style())
+        wall = self._column("kind") == WALL if "kind" in self.data else np.zeros(len(self.points), bool)
+        if (self.section & wall).any():
+            plotter.add_mesh(self._section_cloud(self.points[self.section & wall]), color=WALL_COLOR,
+                             **self._splats())
+        moving = self.section & ~wall
+        cloud = self._section_cloud(self.points[moving])
+        cloud[title] = values[moving]
+        plotter.add_mesh(cloud, scalars=title, cmap="turbo", clim=limits or self.speed_range(),
+                         scalar_bar_args=self._bar_args(title), **self._splats())
         self._section_view(plotter)
-        self._title(plotter, "Cross-section y = 0: velocity magnitude")
+        self._title(plotter, "Speed" + self._where())
         return self._save(plotter, png)
+
+    def speed_range(self) -> tuple[float, float]:
+        """0 to the 99th percentile of the section's speeds [m/s] (a few splash particles do not wash
+        out the colours)."""
+        return _robust_range(self._scalar("velocity")[0][self.section], low=0.0)
 
     def has_failure_history(self) -> bool:
         keys = ("failed", "failure_time", "initial_position")
@@ -353,20 +525,19 @@ class _Scene:
         material = self._column("material_id") if "material_id" in self.data else np.zeros(len(failed))
         start = np.asarray(self.data["initial_position"], dtype=np.float64)
         near_plane = np.ones(len(start), bool) if self.dimension == 2 else np.abs(start[:, 1]) < 0.75 * self.spacing
-        shown = np.isin(material, np.unique(material[failed])) & near_plane
+        shown = np.isin(material, np.unique(material[failed])) & near_plane & self.frame.contains(start)
         if "kind" in self.data:
             shown &= self._column("kind") != WALL
         plotter = self._plotter()
-        section = np.column_stack([start[:, 0], start[:, 2], -start[:, 1]])
         intact = shown & ~failed
         if intact.any():
-            plotter.add_mesh(self.pv.PolyData(section[intact]), color=WALL_COLOR, **self._point_style())
+            plotter.add_mesh(self._section_cloud(start[intact]), color=WALL_COLOR, **self._splats())
         title = "failure time [us]"
-        cloud = self.pv.PolyData(section[shown & failed] + [0.0, 0.0, 0.5 * self.spacing])
+        cloud = self._section_cloud(start[shown & failed], lift=0.5)
         cloud[title] = 1.0e6 * np.asarray(self.data["failure_time"], dtype=np.float64)[shown & failed]
         plotter.add_mesh(cloud, scalars=title, cmap="viridis", scalar_bar_args=self._bar_args(title),
-                         **self._point_style())
-        self._section_view(plotter, start[shown])
+                         **self._splats())
+        self._section_view(plotter)
         self._title(plotter, "Failure time at initial positions (grey: intact)")
         return self._save(plotter, png)
 
@@ -377,12 +548,12 @@ class _Scene:
 
         return np.asarray(self.data[name]).reshape(len(self.points), -1)[:, 0]
 
-    def _section_cloud(self, mask, *, lift: float = 0.0):
-        """The masked particles in section coordinates, ``lift`` spacings towards the viewer."""
+    def _section_cloud(self, p, *, lift: float = 0.0):
+        """Points in scaled section coordinates, ``lift`` spacings towards the viewer."""
         import numpy as np
 
-        p = self.points[mask]
-        return self.pv.PolyData(np.column_stack([p[:, 0], p[:, 2], -p[:, 1] + lift * self.spacing]))
+        return self.pv.PolyData(self.frame.scale * np.column_stack(
+            [p[:, 0], p[:, 2], -p[:, 1] + lift * self.spacing]))
 
     def _categories(self, mask, *, with_failed: bool, key: str = "material_id") -> list:
         """(label, colour, mask, lift) for each value of ``key`` and, last, for failed particles."""
@@ -400,7 +571,7 @@ class _Scene:
                 out.append(("wall", WALL_COLOR, mask & wall, 0.0))
         if key in self.data:
             values = self._column(key)
-            for i, v in enumerate(np.unique(values[mask & ~wall])):
+            for i, v in enumerate(np.unique(values[~wall])):  # colours by value, the same in every frame
                 sel = mask & (values == v) & ~failed & ~wall
                 if sel.any():
                     out.append((self._label(key, v), MATERIAL_COLORS[i % len(MATERIAL_COLORS)], sel, 0.0))
@@ -430,8 +601,8 @@ class _Scene:
         values = np.asarray(self.data[name], dtype=np.float64)
         unit = _UNITS.get(name, "-")
         if values.ndim == 2:
-            values, name = np.linalg.norm(values, axis=1), f"{name} magnitude"
-        return values, f"{name} [{unit}]"
+            values, name = np.linalg.norm(values, axis=1), ("speed" if name == "velocity" else f"|{name}|")
+        return values, f"{name.replace('_', ' ')} [{unit}]"
 
     # -- plot pieces ----------------------------------------------------------------------------
     def _plotter(self):
@@ -441,71 +612,90 @@ class _Scene:
         return plotter
 
     @staticmethod
-    def _point_style() -> dict:
+    def _splats() -> dict:
+        """Square points, sized to one spacing by _section_view: they tile the lattice."""
+        return {"style": "points", "render_points_as_spheres": False, "point_size": 4.0, "lighting": False}
+
+    @staticmethod
+    def _spheres() -> dict:
         return {"style": "points", "render_points_as_spheres": True, "point_size": 4.0, "lighting": False}
 
     def _legend(self, plotter, categories) -> None:
-        rows = len(categories)
-        plotter.add_legend(labels=[(label, color) for label, color, *_ in categories], bcolor="white",
-                           border=True, face="circle", loc="upper right",
-                           size=(self.LEGEND_WIDTH - 0.03, min(0.6, 0.045 * rows + 0.02)))
+        """The categories' colours in the column right of PLOT, from its top down."""
+        height = min(0.5, 0.055 * len(categories))
+        legend = plotter.add_legend(labels=[(label, color) for label, color, *_ in categories], bcolor="white",
+                                    border=False, face="rectangle")
+        legend.SetPosition(self.PLOT[2] + 0.02, self.PLOT[3] - height)
+        legend.SetPosition2(0.96 - self.PLOT[2] - 0.02, height)
 
     def _bar_args(self, title: str) -> dict:
-        return {"title": title, "vertical": True, "position_x": 0.86, "position_y": 0.2, "width": 0.05,
-                "height": 0.6, "fmt": "%.3g", "title_font_size": 18, "label_font_size": 16, "color": "black"}
+        left = self.PLOT[2] + 0.05
+        return {"title": title + "\n", "vertical": True, "position_x": left, "position_y": self.PLOT[1] + 0.05,
+                "width": 0.98 - left, "height": 0.62, "fmt": "%.3g", "n_labels": 5,
+                "title_font_size": int(34 * self.font), "label_font_size": int(32 * self.font),
+                "color": "black", "unconstrained_font_size": True, "bold": False}
 
-    def _section_view(self, plotter, p=None) -> None:
-        """Orthographic camera on the section plane fitted to points ``p`` (default: the section's
-        particles) with nice axis bounds and x/z axes."""
+    def _section_view(self, plotter) -> None:
+        """Orthographic camera on the section plane that fills PLOT with the frame, and x/z axes."""
         import numpy as np
 
-        p = self.points[self.section] if p is None else p
-        (x0, x1, nx, fx), (z0, z1, nz, fz) = _nice_ticks(p[:, 0].min(), p[:, 0].max()), _nice_ticks(
-            p[:, 2].min(), p[:, 2].max())
-        pad = 0.5 * self.spacing
-        lo = np.minimum([x0, z0], [p[:, 0].min() - pad, p[:, 2].min() - pad])
-        hi = np.maximum([x1, z1], [p[:, 0].max() + pad, p[:, 2].max() + pad])
+        f = self.frame
+        (x0, x1, nx, fx), (z0, z1, nz, fz) = (_nice_ticks(f.scale * f.lo[a], f.scale * f.hi[a], n)
+                                              for a, n in ((0, 9), (2, 9)))
+        lo = np.array([max(x0, f.scale * f.lo[0]), max(z0, f.scale * f.lo[2])])
+        hi = np.array([min(x1, f.scale * f.hi[0]), min(z1, f.scale * f.hi[2])])
+        lo, hi = np.minimum(lo, [x0, z0]), np.maximum(hi, [x1, z1])
         w_px, h_px = self.window_size
-        usable = np.array([(1.0 - self.LEGEND_WIDTH - 0.12) * w_px, 0.78 * h_px])  # axes, title, legend
+        left, bottom, right, top = self.PLOT
+        usable = np.array([(right - left) * w_px, (top - bottom) * h_px])
         m_per_px = float(np.max((hi - lo) / usable))
         center = np.array([(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, 0.0])
-        # move the data left of the legend and up from the x-axis labels
-        center[0] += (self.LEGEND_WIDTH / 2 - 0.04) * w_px * m_per_px
-        center[1] -= 0.03 * h_px * m_per_px
+        # put the box centre at the centre of PLOT, not of the window
+        center[0] -= ((left + right) / 2 - 0.5) * w_px * m_per_px
+        center[1] -= ((bottom + top) / 2 - 0.5) * h_px * m_per_px
         self._place_camera(plotter, center, direction=(0.0, 0.0, -1.0), up=(0.0, 1.0, 0.0),
                            parallel_scale=0.5 * h_px * m_per_px)
-        self._set_point_size(plotter, m_per_px)
+        self._set_point_size(plotter, f.scale * self.spacing / m_per_px)
         axes = plotter.show_bounds(bounds=(x0, x1, z0, z1, 0.0, 0.0), n_xlabels=nx, n_ylabels=nz,
-                                   xtitle="x [m]", ytitle="z [m]", show_zaxis=False, show_zlabels=False,
-                                   location="front", font_size=16, color="black", use_2d=True)
+                                   xtitle=f"x [{f.unit}]", ytitle=f"z [{f.unit}]", show_zaxis=False,
+                                   show_zlabels=False, location="front", font_size=int(32 * self.font),
+                                   color="black", use_2d=True)
         axes.x_label_format, axes.y_label_format = fx, fz
 
-    def _iso_view(self, plotter) -> None:
-        """Orthographic isometric camera from (+x, -y, +z), z up, with axes."""
+    def _iso_view(self, plotter, p) -> None:
+        """Orthographic isometric camera from (+x, -y, +z), z up, on the (scaled) points p, with axes."""
         import numpy as np
 
-        lo, hi = self.points.min(axis=0), self.points.max(axis=0)
+        lo, hi = p.min(axis=0), p.max(axis=0)
         extent = np.maximum(hi - lo, 1e-12)
         targets = np.clip(np.rint(6 * extent / extent.max()), 3, 6).astype(int)  # fewer ticks on short axes
         ticks = [_nice_ticks(a, b, int(n)) for a, b, n in zip(lo, hi, targets)]
         flat = self.dimension == 2
+        unit = self.frame.unit
         axes = plotter.show_bounds(bounds=[v for t in ticks for v in t[:2]], n_xlabels=ticks[0][2],
-                                   n_ylabels=ticks[1][2], n_zlabels=ticks[2][2], xtitle="x [m]",
-                                   ytitle="" if flat else "y [m]", ztitle="z [m]", show_yaxis=not flat,
-                                   show_ylabels=not flat, location="outer", font_size=14, color="black")
+                                   n_ylabels=ticks[1][2], n_zlabels=ticks[2][2], xtitle=f"x [{unit}]",
+                                   ytitle="" if flat else f"y [{unit}]", ztitle=f"z [{unit}]",
+                                   show_yaxis=not flat, show_ylabels=not flat, location="outer",
+                                   font_size=int(34 * self.font), color="black")
         axes.x_label_format, axes.y_label_format, axes.z_label_format = (t[3] for t in ticks)
         box_lo, box_hi = np.array([t[0] for t in ticks]), np.array([t[1] for t in ticks])
         radius = 0.5 * float(np.linalg.norm(box_hi - box_lo))
         center = 0.5 * (box_lo + box_hi)
-        center[0] += 0.06 * radius  # leave the right edge to the legend / scalar bar
-        center[2] += 0.05 * radius  # and the top to the title
-        scale = 1.15 * radius * max(1.0, self.window_size[1] / ((1 - self.LEGEND_WIDTH) * self.window_size[0]))
+        (w_px, h_px), (left, bottom, right, top) = self.window_size, self.PLOT
+        # the bounding sphere (its projection, 0.85 of it, in practice) fits PLOT both ways
+        scale = 0.85 * radius * max(1.0 / (top - bottom), h_px / ((right - left) * w_px))
+        m_per_px = 2.0 * scale / h_px
         # isometric in 3D; in 2D a gentler oblique view of the x-z plane
         direction = -np.array([1.0, -1.0, 1.0] if not flat else [0.6, -1.0, 0.5])
         direction /= np.linalg.norm(direction)
+        screen_x = np.cross(direction, [0.0, 0.0, 1.0])
+        screen_x /= np.linalg.norm(screen_x)
+        screen_y = np.cross(screen_x, direction)
+        center = (center - ((left + right) / 2 - 0.5) * w_px * m_per_px * screen_x
+                  - ((bottom + top) / 2 - 0.5) * h_px * m_per_px * screen_y)  # centre of PLOT
         self._place_camera(plotter, center, direction=tuple(direction), up=(0.0, 0.0, 1.0),
                            parallel_scale=scale)
-        self._set_point_size(plotter, 2.0 * scale / self.window_size[1])
+        self._set_point_size(plotter, self.frame.scale * self.spacing / m_per_px)
 
     @staticmethod
     def _place_camera(plotter, center, *, direction, up, parallel_scale: float) -> None:
@@ -522,39 +712,78 @@ class _Scene:
         camera.up = up
         plotter.renderer.ResetCameraClippingRange()
 
-    def _set_point_size(self, plotter, m_per_px: float) -> None:
-        """One particle spacing across, between 2 and 30 pixels."""
-        size = min(30.0, max(2.0, self.spacing / m_per_px))
+    @staticmethod
+    def _set_point_size(plotter, pixels: float) -> None:
+        """Point sprites one pixel wider than ``pixels`` (one particle spacing: neighbours overlap, no
+        seams), between 2 and 120 pixels."""
+        size = min(120.0, max(2.0, math.ceil(pixels) + 1.0))
         for actor in plotter.renderer.actors.values():
             prop = getattr(actor, "prop", None)
             if prop is not None and hasattr(prop, "point_size"):
                 prop.point_size = size
 
-    def _title(self, plotter, what: str) -> None:
-        plotter.add_text(f"{what}    t = {self.time:.4g} s  (step {self.step}, {len(self.points)} particles)",
-                         position="upper_edge", font_size=12, color="black")
+    def _where(self, section: bool = True) -> str:
+        plane = ", section y = 0" if section and self.dimension == 3 else ""
+        return f" at t = {_format_time(self.time)}{plane}"
 
-    def _save(self, plotter, png: Path) -> Path:
+    def _title(self, plotter, what: str) -> None:
+        # corner annotations: VTK scales their font with the window already
+        plotter.add_text(what, position="upper_edge", font_size=18, color="black")
+        model = ", mirrored about the symmetry plane(s)" if self.mirrored else ""
+        plotter.add_text(f"step {self.step}, {self.n_simulated} particles simulated{model}",
+                         position="lower_left", font_size=9, color="#555555")
+
+    def _save(self, plotter, png: Path | None):
         try:
+            if png is None:
+                return plotter.screenshot(return_img=True, window_size=list(self.window_size))
             plotter.screenshot(str(png), window_size=list(self.window_size))
         finally:
             plotter.close()
         return png
 
 
-def _nice_ticks(lo: float, hi: float, target: int = 6) -> tuple[float, float, int, str]:
-    """Round ``[lo, hi]`` outwards to multiples of a 1-2-5 step: (lo, hi, number of ticks, format)."""
+def _robust_range(values, low: float | None = None) -> tuple[float, float]:
+    """(1st or `low`, 99th) percentile of finite values, widened where flat: colours not washed out by
+    a few extreme particles."""
+    import numpy as np
+
+    finite = values[np.isfinite(values)]
+    if not len(finite):
+        return (0.0, 1.0)
+    lo = float(np.percentile(finite, 1.0)) if low is None else low
+    hi = float(np.percentile(finite, 99.0))
+    if not hi > lo:
+        hi = lo + max(abs(lo) * 1e-3, 1e-12)
+    return lo, hi
+
+
+def _format_time(t: float) -> str:
+    """A simulated time with a readable unit: us below 1 ms, ms below 1 s, else s."""
+    if t < 1.0e-3:
+        return f"{t * 1e6:.3g} us"
+    if t < 1.0:
+        return f"{t * 1e3:.3g} ms"
+    return f"{t:.3g} s"
+
+
+def _nice_ticks(lo: float, hi: float, max_ticks: int = 6) -> tuple[float, float, int, str]:
+    """Round ``[lo, hi]`` outwards to multiples of a 1-2-2.5-5 step, the one that adds the least with at
+    most ``max_ticks`` ticks: (lo, hi, number of ticks, label format)."""
     import math
 
     if not hi > lo:
         half = max(abs(lo) * 0.05, 1e-3)
         lo, hi = lo - half, hi + half
-    raw = (hi - lo) / (target - 1)
-    exp = math.floor(math.log10(raw))
-    step = min((m * 10.0 ** exp for m in (1, 2, 2.5, 5, 10) if m * 10.0 ** exp >= raw), default=10 * 10.0 ** exp)
-    first, last = math.floor(lo / step + 1e-9), math.ceil(hi / step - 1e-9)
-    decimals = max(0, -math.floor(math.log10(step) + 1e-9) + (1 if step / 10.0 ** math.floor(
-        math.log10(step) + 1e-9) == 2.5 else 0))
+    exp = math.floor(math.log10((hi - lo) / max(max_ticks - 1, 1)))
+    best = None
+    for step in (m * 10.0 ** e for e in (exp, exp + 1) for m in (1, 2, 2.5, 5)):
+        first, last = math.floor(lo / step + 1e-9), math.ceil(hi / step - 1e-9)
+        if last - first + 1 <= max_ticks and (best is None or (last - first) * step < best[0]):
+            best = ((last - first) * step, step, first, last)
+    _, step, first, last = best
+    mantissa_exp = math.floor(math.log10(step) + 1e-9)
+    decimals = max(0, -mantissa_exp + (1 if round(step / 10.0 ** mantissa_exp, 6) == 2.5 else 0))
     return first * step, last * step, int(last - first) + 1, f"%.{decimals}f"
 
 

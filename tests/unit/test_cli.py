@@ -97,3 +97,18 @@ def test_schema_and_examples_commands(tmp_path):
     target = tmp_path / "x.toml"
     assert _jetsph("examples", "tiny_tank_2d", "--write", str(target)).returncode == 0
     assert target.read_text() == example_path("tiny_tank_2d").read_text()
+
+
+def test_run_animation_writes_a_gif_of_every_snapshot(tmp_path):
+    """--animation (with or without --render) writes images/animation.gif, one frame per result.h5 step
+    (t = 0, 0.01, 0.02 s: 3), beside the PNGs, and lists it in metrics.json."""
+    from PIL import Image
+
+    out = tmp_path / "run"
+    proc = _jetsph("run", str(example_path("tiny_tank_2d")), "--out", str(out), "--set", "end_time=0.02",
+                   "--set", "output_interval=0.01", "--animation")
+    assert proc.returncode == 0, proc.stderr
+    files = json.loads((out / "metrics.json").read_text())["images"]["files"]
+    assert "animation.gif" in files and "cross_section.png" in files
+    with Image.open(out / "images" / "animation.gif") as gif, h5py.File(out / "result.h5") as f:
+        assert gif.format == "GIF" and gif.n_frames == f["VTKHDF"]["Steps"].attrs["NSteps"] == 3

@@ -1,4 +1,5 @@
-"""Off-screen images of a result file (needs EGL + Mesa: .ci/setup-system installs them)."""
+"""Off-screen images of a result file (needs EGL + Mesa: .ci/setup-system installs them): PNGs that frame
+the region of interest, mirror half models, and an animated GIF of the snapshots on request."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,8 +9,10 @@ import pytest
 from PIL import Image
 
 from engine.io import render
-from engine.io.render import RenderError, render_images, rendering_available
-from engine.io.vtkhdf import VTKHDFWriter
+from engine.io.render import RenderError, mirror_planes, render_images, rendering_available
+from engine.io.vtkhdf import VTKHDFWriter, step_times
+from engine.spec import load_spec
+from engine.spec.examples import example_path
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 DX = 0.002  # particle spacing [m]
@@ -56,7 +59,7 @@ def check_png(path: Path) -> np.ndarray:
         pixels = np.asarray(image.convert("RGB"))
     colours = np.unique(pixels.reshape(-1, 3), axis=0)
     assert len(colours) > 10, f"{path.name} is (nearly) one flat colour"
-    assert (pixels.reshape(-1, 3) == 255).all(axis=1).mean() > 0.3, f"{path.name}: background is not white"
+    assert (pixels[:8, :8] == 255).all(), f"{path.name}: background is not white"
     return pixels
 
 
@@ -78,7 +81,7 @@ def test_render_2d_result(tmp_path: Path):
     pixels = {p.stem: check_png(p) for p in images}
     # the section shows the materials and, in their own colour, the failed particles
     assert colour_fraction(pixels["cross_section"], render.MATERIAL_COLORS[0]) > 0.001
-    assert colour_fraction(pixels["cross_section"], render.MATERIAL_COLORS[1]) > 0.01
+    assert colour_fraction(pixels["cross_section"], render.MATERIAL_COLORS[1]) > 0.1  # the rock fills the frame
     assert colour_fraction(pixels["cross_section"], render.FAILED_COLOR) > 0.001
     assert colour_fraction(pixels["velocity"], render.FAILED_COLOR) < colour_fraction(
         pixels["cross_section"], render.FAILED_COLOR)
@@ -137,3 +140,50 @@ def test_failure_map_draws_failed_particles_where_they_started(tmp_path: Path):
         w.write_step(0.0, points, data)
     assert "failure_map.png" not in [p.name for p in render_images(tmp_path / "none" / "r.vtkhdf",
                                                                    tmp_path / "none", dimension=2)]
+
+
+def test_half_model_is_mirrored_and_animated(tmp_path: Path):
+    """The x >= 0 half of the 2D crater with mirror=[x = 0] shows both halves alike (rock pixels left and
+    right of the jet axis within 15 %; without mirroring the left has under a third of the right's); with
+    animation=True animation.gif holds one frame per step of the file, frames that differ."""
+    points, data = synthetic_particles(2)
+    half = points[:, 0] > 0.0
+    path = tmp_path / "half.vtkhdf"
+    with VTKHDFWriter(path) as w:
+        jet = (data["material_id"][half] == 0).astype(float)
+        for k in range(3):  # the jet moves down between the steps
+            moved = points[half] - np.outer(0.002 * k * jet, [0.0, 0.0, 1.0])
+            w.write_step(1.0e-5 * k, moved, {key: v[half] for key, v in data.items()})
+    plain = check_png(render_images(path, tmp_path / "plain", dimension=2)[0])
+    images = render_images(path, tmp_path / "full", dimension=2, mirror=[(0, 0.0)], animation=True)
+    assert [p.name for p in images] == ["cross_section.png", "view_3d.png", "velocity.png", "animation.gif"]
+    full = check_png(images[0])
+
+    def rock_left_right(pixels):
+        """Rock pixels left and right of the jet's axis (the mean column of the jet's pixels)."""
+        rock, jet = (np.abs(pixels.astype(int) - np.array([int(c[i:i + 2], 16) for i in (1, 3, 5)])).max(axis=2)
+                     <= 12 for c in render.MATERIAL_COLORS[1::-1])
+        axis = int(np.nonzero(jet)[1].mean())
+        return rock[:, :axis].sum(), rock[:, axis:].sum()
+
+    left, right = rock_left_right(full)
+    assert abs(left - right) <= 0.15 * right, (left, right)
+    left, right = rock_left_right(plain)
+    assert left < right / 3, (left, right)  # the half model alone: the jet at its left edge
+    gif = images[-1]
+    assert gif.read_bytes()[:6] == b"GIF89a"
+    with Image.open(gif) as anim:
+        assert anim.n_frames == len(step_times(path)) == 3
+        frames = []
+        for k in range(anim.n_frames):
+            anim.seek(k)
+            frames.append(np.asarray(anim.convert("RGB")))
+    assert frames[0].shape == (render.ANIMATION_SIZE[1], render.ANIMATION_SIZE[0], 3)
+    assert not np.array_equal(frames[0], frames[-1])  # the jet moved
+
+
+def test_mirror_planes_of_the_examples():
+    assert mirror_planes(load_spec(example_path("waterjet_2d"))) == [(0, 0.0)]
+    assert mirror_planes(load_spec(example_path("waterjet_saturated_3d"))) == [(0, 0.0), (1, 0.0)]
+    assert mirror_planes(load_spec(example_path("dam_break_3d"))) == [(1, 0.0)]
+    assert mirror_planes(load_spec(example_path("dam_break_2d"))) == []
