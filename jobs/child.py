@@ -78,7 +78,8 @@ def main() -> int:
 
         try:
             result = run_scenario(parse_spec(task["spec"]), Path(task["out_dir"]), progress=report,
-                                  should_stop=stop.is_set, resume=task["resume"], render=task["render"])
+                                  should_stop=stop.is_set, resume=task["resume"], render=task["render"],
+                                  animation=task.get("animation", False))
             outcome = Outcome(result.status, result.reason)
         except SimulationError as err:
             outcome = Outcome("unstable", str(err))

@@ -28,6 +28,8 @@ class WorkerSettings(BaseSettings):
     cancel_grace_s: float = Field(3.0, gt=0, le=600, description="Time a stopping child gets to write what "
                                   "it has before it is killed [s].")
     render: bool = Field(True, description="Render images/*.png for each job.")
+    animation: bool = Field(False, description="Also render images/animation.gif (one frame per snapshot) "
+                            "for every job; one job asks for it with POST /v1/jobs?animation=true.")
     dask_scheduler: str | None = Field(None, description="Address of a Dask scheduler (tcp://host:port) to run "
                                        "jobs on instead of local child processes (see jobs/dask_executor.py).")
     shared_jobs_dir: Path | None = Field(None, description="Folder of the job folders when it is not "

@@ -50,7 +50,7 @@ def run_attempt(payload: dict[str, Any]) -> dict[str, Any]:
     worker = get_worker()
     resume = payload["resume"] or (out_dir / CHECKPOINT).is_file()  # a rerun after a lost worker resumes
     task = Task(payload["job_id"], payload["attempt"], payload["spec"], out_dir, resume=resume,
-                render=payload["render"], threads=payload["threads"])
+                render=payload["render"], threads=payload["threads"], animation=payload["animation"])
     started = time.monotonic()
     execution = LocalExecutor(Path(payload["numba_cache_dir"])).start(task)
     where = {"worker": worker.address, "worker_pid": os.getpid(), "host": socket.gethostname(),
@@ -115,7 +115,7 @@ class DaskExecutor(Executor):
         out_dir = Path(task.out_dir).resolve()
         (out_dir / PROGRESS_FILE).unlink(missing_ok=True)
         payload = {"job_id": task.job_id, "attempt": task.attempt, "spec": task.spec, "out_dir": str(out_dir),
-                   "resume": task.resume, "render": task.render, "threads": task.threads,
+                   "resume": task.resume, "render": task.render, "animation": task.animation, "threads": task.threads,
                    "numba_cache_dir": str(self.numba_cache_dir), "key": key}
         try:
             future = self.client.submit(run_attempt, payload, key=key, pure=False)

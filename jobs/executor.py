@@ -21,6 +21,7 @@ class Task:
     resume: bool  # continue from out_dir's last checkpoint
     render: bool  # write images/*.png
     threads: int  # NUMBA_NUM_THREADS for the run [-]
+    animation: bool = False  # also write images/animation.gif (implies render)
 
 
 @dataclass(frozen=True)

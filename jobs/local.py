@@ -37,7 +37,8 @@ class LocalExecutor(Executor):
 
     def start(self, task: Task) -> ChildExecution:
         Path(self.numba_cache_dir).mkdir(parents=True, exist_ok=True)
-        payload = {"spec": task.spec, "out_dir": str(task.out_dir), "resume": task.resume, "render": task.render}
+        payload = {"spec": task.spec, "out_dir": str(task.out_dir), "resume": task.resume, "render": task.render,
+                   "animation": task.animation}
         with open(task.out_dir / "log.txt", "ab") as log:
             proc = subprocess.Popen([sys.executable, "-m", "jobs.child", task.job_id], stdin=subprocess.PIPE,
                                     stdout=subprocess.PIPE, stderr=log, env=self.child_env(task.threads),

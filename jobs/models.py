@@ -64,6 +64,7 @@ class Job:
     started_at: float | None  # first start
     finished_at: float | None
     updated_at: float
+    animation: bool = False  # also render images/animation.gif
 
     @property
     def terminal(self) -> bool:

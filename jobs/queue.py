@@ -18,7 +18,7 @@ from typing import Any
 
 from jobs.models import ACTIVE, TERMINAL, Job, JobState, Lease, sources
 
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: jobs.animation
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -43,7 +43,8 @@ CREATE TABLE IF NOT EXISTS jobs (
     created_at REAL NOT NULL,
     started_at REAL,
     finished_at REAL,
-    updated_at REAL NOT NULL
+    updated_at REAL NOT NULL,
+    animation INTEGER NOT NULL DEFAULT 0
 );
 CREATE INDEX IF NOT EXISTS jobs_by_state ON jobs (state, seq);
 CREATE TABLE IF NOT EXISTS workers (
@@ -92,6 +93,7 @@ def _job(row: sqlite3.Row) -> Job:
     data = dict(row)
     data["state"] = JobState(data["state"])
     data["spec"] = json.loads(data["spec"])
+    data["animation"] = bool(data["animation"])
     return Job(**data)
 
 
@@ -104,8 +106,12 @@ class JobQueue:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         with self._connect() as db:
             db.execute("PRAGMA journal_mode=WAL")
-            if db.execute("PRAGMA user_version").fetchone()[0] == 0:
+            version = db.execute("PRAGMA user_version").fetchone()[0]
+            if version == 0:
                 db.executescript(_SCHEMA)
+            elif version == 1:  # a version-1 database gains the animation column (off for its jobs)
+                db.execute("ALTER TABLE jobs ADD COLUMN animation INTEGER NOT NULL DEFAULT 0")
+            if version < SCHEMA_VERSION:
                 db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
 
     @contextmanager
@@ -169,9 +175,10 @@ class JobQueue:
 
     # --------------------------------------------------------------------------------- submission
     def submit(self, spec: dict[str, Any], *, scenario: str, title: str = "", idempotency_key: str | None = None,
-               max_attempts: int = 3, max_active: int | None = None) -> tuple[Job, bool]:
+               max_attempts: int = 3, max_active: int | None = None, animation: bool = False) -> tuple[Job, bool]:
         """Enqueue a resolved spec; returns (job, created). A known idempotency key returns its job
-        (IdempotencyConflict when the spec differs); QueueFull when `max_active` jobs are active."""
+        (IdempotencyConflict when the spec differs); QueueFull when `max_active` jobs are active.
+        `animation`: the job also renders images/animation.gif."""
         digest = spec_hash(spec)
         now = time.time()
         with self._transaction() as db:
@@ -190,9 +197,9 @@ class JobQueue:
             job_id = secrets.token_hex(8)
             db.execute(
                 "INSERT INTO jobs (id, state, scenario, title, spec, spec_hash, idempotency_key, max_attempts,"
-                " created_at, updated_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                " created_at, updated_at, animation) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                 (job_id, JobState.QUEUED, scenario, title, json.dumps(spec), digest, idempotency_key,
-                 max_attempts, now, now))
+                 max_attempts, now, now, int(animation)))
             row = db.execute("SELECT * FROM jobs WHERE id = ?", (job_id,)).fetchone()
         return _job(row), True
 

@@ -25,11 +25,12 @@ WRITTEN_IN_PLACE = frozenset({"result.h5"})
 IMAGES = "images"
 CHECKPOINT = "checkpoint.npz"  # written by the engine at each snapshot; a retry resumes from it
 _JOB_ID = re.compile(r"^[A-Za-z0-9_-]{1,64}$")
-_IMAGE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,127}\.png$")
+_IMAGE_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,127}\.(png|gif)$")
+IMAGE_TYPES = {".png": "image/png", ".gif": "image/gif"}  # media type by image suffix
 
 
 def is_image_name(name: str) -> bool:
-    """True for a plain `*.png` file name (no path, not hidden)."""
+    """True for a plain `*.png` or `*.gif` (animation) file name (no path, not hidden)."""
     return bool(_IMAGE_NAME.match(name))
 
 
@@ -91,14 +92,14 @@ class JobStore:
         return self._inside(self.folder(job_id), self.folder(job_id) / name)
 
     def image(self, job_id: str, name: str) -> Path | None:
-        """Path of images/<name> (a plain *.png name) if it exists, else None."""
+        """Path of images/<name> (a plain *.png or *.gif name) if it exists, else None."""
         if not is_image_name(name):
             return None
         images = self.folder(job_id) / IMAGES
         return self._inside(images, images / name)
 
     def images(self, job_id: str) -> list[Path]:
-        """The job's PNG images, sorted by name."""
+        """The job's PNG images and GIF animation, sorted by name."""
         images = self.folder(job_id) / IMAGES
         if not images.is_dir():
             return []

@@ -109,7 +109,7 @@ class Supervisor:
         out_dir = self.store.prepare(job.id, job.spec)
         resume = self.store.has_checkpoint(job.id)
         task = Task(job.id, job.attempts, job.spec, out_dir, resume=resume, render=self.settings.render,
-                    threads=self.settings.job_threads)
+                    threads=self.settings.job_threads, animation=job.animation or self.settings.animation)
         try:
             execution = self.executor.start(task)
         except OSError as err:

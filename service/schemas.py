@@ -69,6 +69,8 @@ class JobSummary(BaseModel):
     progress: JobProgress
     error: str | None = Field(None, description="Why the job failed, or the note of its last retry.")
     idempotency_key: str | None = None
+    animation: bool = Field(False, description="Whether the job also renders images/animation.gif "
+                            "(POST /v1/jobs?animation=true).")
     timings: JobTimings
     links: JobLinks
 
@@ -83,6 +85,7 @@ class JobSummary(BaseModel):
         return cls(
             id=job.id, state=job.state, scenario=job.scenario, title=job.title, attempts=job.attempts,
             max_attempts=job.max_attempts, error=job.error, idempotency_key=job.idempotency_key,
+            animation=job.animation,
             progress=JobProgress(fraction=job.progress, time=job.sim_time, step=job.step, wall_s=job.wall_s),
             timings=JobTimings(created_at=at(job.created_at), started_at=at(job.started_at),
                                finished_at=at(job.finished_at),

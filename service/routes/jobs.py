@@ -23,12 +23,13 @@ IdempotencyKey = Annotated[str | None, Header(alias="Idempotency-Key", min_lengt
                                                           "same job instead of a new one.")]
 
 
-def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue, response: Response) -> JobDetail:
+def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue, response: Response,
+             animation: bool) -> JobDetail:
     spec = resolve_spec(body, settings)
     try:
         job, created = queue.submit(spec.model_dump(mode="json"), scenario=spec.scenario, title=spec.title,
                                     idempotency_key=key, max_attempts=settings.max_attempts,
-                                    max_active=settings.max_queue)
+                                    max_active=settings.max_queue, animation=animation)
     except IdempotencyConflict as err:
         raise ProblemError(409, str(err)) from None
     except QueueFull as err:
@@ -41,14 +42,17 @@ def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue,
 
 @router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 422, 503))
 async def submit_job(request: Request, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
-                     idempotency_key: IdempotencyKey = None) -> JobDetail:
+                     idempotency_key: IdempotencyKey = None,
+                     animation: Annotated[bool, Query(description="Also render images/animation.gif, one "
+                                                      "frame per snapshot (needs off-screen OpenGL).")] = False
+                     ) -> JobDetail:
     """Validate a scenario spec and queue it; 202 with the job and its `Location`."""
     try:
         body = json.loads(await request.body())
     except (ValueError, RecursionError) as err:
         raise ProblemError(422, "The body is not valid JSON.",
                            errors=[{"field": "(body)", "reason": str(err)}]) from None
-    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, response)
+    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, response, animation)
 
 
 @router.get("/jobs", responses=problems(401, 422))

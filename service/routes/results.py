@@ -9,7 +9,7 @@ from fastapi import APIRouter
 from fastapi.responses import FileResponse
 
 from jobs.models import Job
-from jobs.store import RESULT_FILES, WRITTEN_IN_PLACE, is_image_name
+from jobs.store import IMAGE_TYPES, RESULT_FILES, WRITTEN_IN_PLACE, is_image_name
 from service import deps
 from service.problems import ProblemError
 from service.routes.responses import problems
@@ -31,7 +31,7 @@ def _serve(job: Job, path: Path | None, name: str) -> FileResponse:
         if not job.terminal:
             raise ProblemError(409, f"{name} is not there yet: job {job.id} is {job.state}")
         raise ProblemError(404, f"job {job.id} ({job.state}) has no {name}")
-    media_type = RESULT_FILES.get(name, "image/png")
+    media_type = RESULT_FILES.get(name) or IMAGE_TYPES[Path(name).suffix]
     return FileResponse(path, media_type=media_type, filename=Path(name).name,
                         content_disposition_type="inline")
 
@@ -50,16 +50,18 @@ def get_timeseries(job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
 
 @router.get("/jobs/{job_id}/images", responses=problems(401, 404))
 def list_images(job: deps.JobDep, store: deps.StoreDep) -> ImageList:
-    """The PNG images the job has rendered so far."""
+    """The PNG images (and animation.gif, when asked for) the job has rendered so far."""
     return ImageList(items=[Image(name=p.name, url=f"/v1/jobs/{job.id}/images/{p.name}", bytes=p.stat().st_size)
                             for p in store.images(job.id)])
 
 
-@router.get("/jobs/{job_id}/images/{name}", response_class=FileResponse, responses=_content("image/png"))
+@router.get("/jobs/{job_id}/images/{name}", response_class=FileResponse,
+            responses={200: {"description": "The image", "content": {t: {} for t in IMAGE_TYPES.values()}},
+                       **problems(401, 404, 409)})
 def get_image(name: str, job: deps.JobDep, store: deps.StoreDep) -> FileResponse:
-    """One image (image/png); names are plain `*.png` file names."""
+    """One image: image/png, or image/gif for animation.gif; names are plain `*.png` / `*.gif` file names."""
     if not is_image_name(name):
-        raise ProblemError(404, f"no image {name!r}: image names are plain *.png file names")
+        raise ProblemError(404, f"no image {name!r}: image names are plain *.png or *.gif file names")
     return _serve(job, store.image(job.id, name), name)
 
 

@@ -154,3 +154,24 @@ def test_a_busy_database_waits_instead_of_failing(tmp_path: Path):
     _submit(q)  # blocks until the other writer commits
     t.join()
     assert q.counts()["queued"] == 1
+
+
+def test_animation_flag_is_stored_and_a_version_1_database_gains_it(tmp_path: Path):
+    """submit(animation=True) is kept on the job; a database made before the column (user_version 1) is
+    migrated on open: its jobs read animation False and new ones can ask for it."""
+    from jobs import queue as queue_module
+
+    old = tmp_path / "old.db"
+    with sqlite3.connect(old) as db:
+        db.executescript(queue_module._SCHEMA.replace(",\n    animation INTEGER NOT NULL DEFAULT 0", ""))
+        db.execute("PRAGMA user_version=1")
+        db.execute("INSERT INTO jobs (id, state, scenario, spec, spec_hash, max_attempts, created_at, updated_at)"
+                   " VALUES ('old', 'queued', 'custom', '{}', 'h', 3, 0, 0)")
+    q = JobQueue(old)
+    assert q.get("old").animation is False
+    job, _ = q.submit(SPEC, scenario="custom", animation=True)
+    assert q.get(job.id).animation is True
+    with sqlite3.connect(old) as db:
+        assert db.execute("PRAGMA user_version").fetchone()[0] == queue_module.SCHEMA_VERSION == 2
+    fresh = JobQueue(tmp_path / "new.db")
+    assert fresh.submit(SPEC, scenario="custom")[0].animation is False

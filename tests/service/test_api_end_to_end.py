@@ -64,3 +64,21 @@ def test_submit_run_and_fetch_every_result(worker_api):
         assert client.get(location).status_code == 404
         assert client.get(f"{location}/metrics").status_code == 404
 
+
+
+def test_animation_flag_renders_and_serves_a_gif(worker_api):
+    """POST /v1/jobs?animation=true: the job says so, renders images/animation.gif, and the images route
+    lists it and serves it as image/gif; a job without the flag has no GIF."""
+    with worker_api(render=True) as client:
+        spec = client.get("/v1/examples/tiny_tank_2d").json()
+        spec.update(end_time=0.02, output_interval=0.01)
+        location = client.post("/v1/jobs", json=spec, params={"animation": "true"}).headers["location"]
+        assert client.get(location).json()["animation"] is True
+        assert _events(client, f"{location}/events")[-1][1]["state"] == "succeeded"
+        images = {i["name"]: i for i in client.get(f"{location}/images").json()["items"]}
+        assert "animation.gif" in images and "cross_section.png" in images
+        gif = client.get(images["animation.gif"]["url"])
+        assert gif.headers["content-type"] == "image/gif" and gif.content.startswith(b"GIF89a")
+        assert len(gif.content) == images["animation.gif"]["bytes"]
+        plain = client.post("/v1/jobs", json={**spec, "title": "no animation"}).json()
+        assert plain["animation"] is False
