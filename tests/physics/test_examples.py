@@ -3,8 +3,11 @@
 Only the particle spacing is coarsened (end_time and output_interval stay the example's own), so a run
 that stops early (`escaped`, `nan`, ...) fails here. COARSEN gives the factor on particle_spacing per
 example; dam_break_3d also needs its walls moved to stay 3 layers thick and its slab narrowed (the
-physics test's overrides, at L / dx = 10 and 3 particles across: 2x its dx). Measured on 2 shared
-cores with warm Numba caches: about 1.5 minutes for all of them together.
+physics test's overrides, at L / dx = 8 and 3 particles across: 2.5x its dx); waterjets go to 0.25 mm,
+the coarsest their spec accepts (4 cells across the nozzle). Measured on the 2 cores shared by four
+engineers (load average 7-9, so about a quarter of the machine): 15.6 min for all nine, the first
+including a Numba compile (dam_break_3d 293 s, dam_break_2d 244 s with the compile, hydrostatic 134 s,
+the waterjets 105 / 73 / 63 s, the rest under 15 s); about 4 minutes on 2 idle cores.
 """
 from __future__ import annotations
 
@@ -20,13 +23,14 @@ pytestmark = pytest.mark.slow  # minutes of simulation (still run in CI)
 COARSEN = {  # example -> factor on its particle_spacing [-]
     "dam_break_2d": 4.0,  # L / dx = 10
     "elastic_bar_2d": 2.0,
-    "hydrostatic_tank_2d": 2.0,
+    "hydrostatic_tank_2d": 4.0,  # 20 mm: 10 x 10 water particles
     "tiny_tank_2d": 1.0,  # already tiny
-    "waterjet_2d": 2.0,  # 2.5 particles across the half nozzle
-    "waterjet_saturated_2d": 2.0,
-    "waterjet_saturated_3d": 2.0,
+    # 0.25 mm, 4 cells across the nozzle: the coarsest the waterjet spec accepts (metrics.json warns)
+    "waterjet_2d": 2.5,
+    "waterjet_saturated_2d": 2.5,
+    "waterjet_saturated_3d": 2.5,
 }
-SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=10, width=3)}  # 2x the example's dx, walls moved
+SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=8, width=3)}  # 2.5x the example's dx, walls moved
 
 
 def coarse_spec(name: str):
