@@ -10,6 +10,8 @@ rock that is there, at any resolution):
   reports the hole left once fractured particles are ejected, and the repulsion is what ejects them.
 - the crater is the set of initial lattice cells (dx^dim each) of removed particles;
 - depth on the axis: deepest bottom edge (z_top - z0 + dx/2) of a removed cell with r0 < dx (the axis column);
+- deepest point: the deepest bottom edge of any removed cell (the profile's maximum; it is the depth on
+  the axis unless the axis column stayed in place, e.g. a ring of failure round a coarse jet);
 - crater profile: for radial bins of width dx, the deepest bottom edge of removed cells in the bin
   (0 where none), written as crater_profile.csv (radius_m = bin centre, depth_m);
 - entrance diameter: 2 x (outer edge r0 + dx/2 of the farthest removed cell in the top layer, the lattice's
@@ -28,8 +30,9 @@ rock that is there, at any resolution):
 - resolution: cells across the nozzle (d / dx) and the crater's depth and entrance in cells; a
   `resolution_warning` says why the crater numbers mean little when the nozzle has fewer than
   MIN_CELLS_ACROSS_NOZZLE cells across (the shipped waterjet examples have 10) or a crater is under
-  MIN_CRATER_CELLS cells deep or wide (one cell more or less is then a large step) or its entrance spans
-  the whole block (it is bounded by the block, not by the jet); null otherwise.
+  MIN_CRATER_CELLS cells deep or wide (one cell more or less is then a large step), nothing was removed on
+  the axis (depth 0 beside a crater) or its entrance spans the whole block (it is bounded by the block,
+  not by the jet); null otherwise.
 """
 from __future__ import annotations
 
@@ -79,8 +82,9 @@ def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension:
     n_top = int(top.sum())
     equivalent = 4.0 * dx * float(np.sqrt(n_top / np.pi)) if dimension == 3 else 2.0 * n_top * dx
     depth = float(profile[0])
+    deepest = float(profile.max()) if len(profile) else 0.0
     mirror = 2.0 if dimension == 2 else 4.0
-    return {"depth_m": depth, "entrance_diameter_m": diameter, "entrance_equivalent_diameter_m": equivalent,
+    return {"depth_m": depth, "max_depth_m": deepest, "entrance_diameter_m": diameter, "entrance_equivalent_diameter_m": equivalent,
             "volume": mirror * float(removed.sum()) * dx ** dimension, "surface_z_m": z_top,
             "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
 
@@ -109,6 +113,7 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
     diameter = geom["entrance_diameter_m"]
     return {
         "crater_depth_m": geom["depth_m"],
+        "crater_max_depth_m": geom["max_depth_m"],
         "entrance_diameter_m": diameter,
         "entrance_equivalent_diameter_m": geom["entrance_equivalent_diameter_m"],
         "crater_volume": geom["volume"],
@@ -141,6 +146,9 @@ def resolution_facts(nozzle_diameter: float, dx: float, geom: dict, removed: int
     if removed and min(deep, wide) < MIN_CRATER_CELLS:
         reasons.append(f"the crater is {deep:.3g} cells deep and {wide:.3g} wide (under {MIN_CRATER_CELLS}): "
                        "its sizes move in whole-cell steps")
+    if removed and geom["depth_m"] == 0.0:
+        reasons.append(f"nothing was removed on the axis, so crater_depth_m is 0; the crater's deepest cell "
+                       f"reaches {geom['max_depth_m']:.3g} m (crater_max_depth_m)")
     if geom["entrance_diameter_m"] >= block_width - dx:
         reasons.append("the entrance spans the whole block: the crater is bounded by the block's sides")
     return {"resolution": {"cells_across_nozzle": across, "crater_cells_deep": deep, "crater_cells_wide": wide,

@@ -5,9 +5,9 @@ that stops early (`escaped`, `nan`, ...) fails here. COARSEN gives the factor on
 example; dam_break_3d also needs its walls moved to stay 3 layers thick and its slab narrowed (the
 physics test's overrides, at L / dx = 8 and 3 particles across: 2.5x its dx); waterjets go to 0.25 mm,
 the coarsest their spec accepts (4 cells across the nozzle). Measured on the 2 cores shared by four
-engineers (load average 7-9, so about a quarter of the machine): 15.6 min for all nine, the first
+engineers (load average 7-9, about a quarter of the machine each): 15.6 min for all nine, the first
 including a Numba compile (dam_break_3d 293 s, dam_break_2d 244 s with the compile, hydrostatic 134 s,
-the waterjets 105 / 73 / 63 s, the rest under 15 s); about 4 minutes on 2 idle cores.
+the waterjets 105 / 73 / 63 s, the rest under 15 s); on 2 idle cores that would be roughly 4 minutes (an estimate, not measured).
 """
 from __future__ import annotations
 

@@ -32,6 +32,7 @@ def test_columnar_crater_geometry():
     assert g["entrance_equivalent_diameter_m"] == 4.0  # two removed top-layer half-model cells, mirrored
     assert g["volume"] == 2.0 * 4  # four half-model cells, mirrored
     assert list(g["profile_depth_m"][:3]) == [3.0, 1.0, 0.0]
+    assert g["max_depth_m"] == 3.0
 
 
 def test_metrics_agree_on_a_lattice_that_does_not_fit_the_block():
@@ -49,10 +50,20 @@ def test_metrics_agree_on_a_lattice_that_does_not_fit_the_block():
     assert list(shifted["profile_depth_m"]) == list(fitted["profile_depth_m"])
 
 
+def test_a_crater_off_the_axis_has_a_deepest_point_but_no_axis_depth():
+    """Removed cells at r0 = 2.5, 2 cells deep (a ring round a jet whose axis column stayed): depth on the
+    axis 0, the deepest point 2, the entrance 6 (2 x (2.5 + 0.5))."""
+    pos0 = _lattice()
+    ring = (np.abs(pos0[:, 0] - 2.5) < 0.1) & (pos0[:, 2] > -2.0)
+    g = crater_geometry(pos0, ring, 1.0, 2)
+    assert (g["depth_m"], g["max_depth_m"], g["entrance_diameter_m"]) == (0.0, 2.0, 6.0)
+
+
 def test_resolution_warning():
-    """Cells across the nozzle and in the crater; a warning for a coarse jet, a crater of a few cells or one
-    as wide as the block, none for a resolved one (dx = 0.1 mm, 1 mm nozzle, crater 5 x 20 cells)."""
-    geom = {"depth_m": 5.0e-4, "entrance_diameter_m": 2.0e-3, "surface_z_m": 0.0}
+    """Cells across the nozzle and in the crater; a warning for a coarse jet, a crater of a few cells, one
+    as wide as the block or one with nothing removed on the axis, none for a resolved one (dx = 0.1 mm,
+    1 mm nozzle, crater 5 x 20 cells)."""
+    geom = {"depth_m": 5.0e-4, "max_depth_m": 5.0e-4, "entrance_diameter_m": 2.0e-3, "surface_z_m": 0.0}
     fine = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=8.0e-3)
     assert fine["resolution_warning"] is None
     assert fine["resolution"]["cells_across_nozzle"] == pytest.approx(10.0)
@@ -63,6 +74,8 @@ def test_resolution_warning():
     assert "2 cells deep" in shallow["resolution_warning"]
     wide = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=2.0e-3)
     assert "whole block" in wide["resolution_warning"]
+    ring = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0}, removed=40, block_width=8.0e-3)
+    assert "nothing was removed on the axis" in ring["resolution_warning"]
     assert resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0, "entrance_diameter_m": 0.0}, removed=0,
                             block_width=8.0e-3)["resolution_warning"] is None  # no crater: nothing to resolve
 
