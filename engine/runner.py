@@ -105,10 +105,12 @@ class _Outputs:
 
 def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallback | None = None,
                  should_stop: StopCallback | None = None, resume: bool = False,
-                 render: bool = False) -> RunResult:
+                 render: bool = False, animation: bool = False) -> RunResult:
     """Simulate `spec` into `out_dir`; never raises for instability (status "unstable" instead).
     Progress reports phase "compiling" while Numba compiles kernels; metrics.json's run.compile_s is that
-    time, and particle_steps_per_s counts the rest (stepping and writing) only."""
+    time, and particle_steps_per_s counts the rest (stepping and writing) only. `render` writes
+    images/*.png after the run; `animation` also images/animation.gif (one frame per snapshot; implies
+    `render`)."""
     started = wallclock.perf_counter()
     last = Progress(fraction=0.0, time=0.0, step=0, wall_s=0.0)
 
@@ -123,11 +125,11 @@ def run_scenario(spec: ScenarioBase, out_dir: Path, *, progress: ProgressCallbac
                      phase="compiling" if compiling else "stepping"))
 
     with CompileWatch(on_compile) as watch:
-        return _simulate(spec, Path(out_dir), started, watch, emit, should_stop, resume, render)
+        return _simulate(spec, Path(out_dir), started, watch, emit, should_stop, resume, render, animation)
 
 
-def _simulate(spec: ScenarioBase, out_dir: Path, started: float, watch: CompileWatch,
-              emit: ProgressCallback, should_stop: StopCallback | None, resume: bool, render: bool) -> RunResult:
+def _simulate(spec: ScenarioBase, out_dir: Path, started: float, watch: CompileWatch, emit: ProgressCallback,
+              should_stop: StopCallback | None, resume: bool, render: bool, animation: bool) -> RunResult:
     out_dir.mkdir(parents=True, exist_ok=True)
     write_json(out_dir / "spec.json", spec.model_dump(mode="json"))
     state = build(spec)
@@ -183,18 +185,18 @@ def _simulate(spec: ScenarioBase, out_dir: Path, started: float, watch: CompileW
         "resolved": state.resolved,
         "scenario": scenario_metrics(spec, sim, outputs.rows, outputs.columns, out_dir),
     }
-    if render:
-        metrics["images"] = _render(out_dir, spec, state.materials.names)
+    if render or animation:
+        metrics["images"] = _render(out_dir, spec, state.materials.names, animation)
     write_json(out_dir / "metrics.json", metrics)
     return RunResult(status=status, reason=reason, metrics=metrics, out_dir=out_dir)
 
 
-def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...]) -> dict:
-    from engine.io.render import RenderError, render_images
+def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...], animation: bool) -> dict:
+    from engine.io.render import RenderError, mirror_planes, render_images
 
     try:
         paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.dimension,
-                              material_names=material_names)
+                              material_names=material_names, mirror=mirror_planes(spec), animation=animation)
         return {"files": [p.name for p in paths]}
     except RenderError as exc:
         return {"error": str(exc)}

@@ -103,7 +103,8 @@ def main() -> int:
         started.set()
         try:
             result = run_scenario(spec, out_dir, progress=report, should_stop=stop.is_set,
-                                  resume=task["resume"], render=task["render"])
+                                  resume=task["resume"], render=task["render"],
+                                  animation=task.get("animation", False))
             outcome = Outcome(result.status, result.reason)
         except SimulationError as err:
             outcome = Outcome("unstable", str(err))

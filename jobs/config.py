@@ -30,6 +30,8 @@ class WorkerSettings(BaseSettings):
     render: bool = Field(True, description="Render images/*.png for each job.")
     warmup: bool = Field(True, description="Compile the engine's kernels (jetsph warmup) when the workers "
                          "start, before they take the first job, instead of in the first job (about a minute).")
+    animation: bool = Field(False, description="Also render images/animation.gif (one frame per snapshot) "
+                            "for every job; one job asks for it with POST /v1/jobs?animation=true.")
     dask_scheduler: str | None = Field(None, description="Address of a Dask scheduler (tcp://host:port) to run "
                                        "jobs on instead of local child processes (see jobs/dask_executor.py).")
     shared_jobs_dir: Path | None = Field(None, description="Folder of the job folders when it is not "

@@ -26,12 +26,12 @@ IdempotencyKey = Annotated[str | None, Header(alias="Idempotency-Key", min_lengt
 
 
 def _enqueue(body: object, key: str | None, settings: Settings, queue: JobQueue, store: JobStore,
-             response: Response) -> JobDetail:
+             response: Response, animation: bool) -> JobDetail:
     spec, est = resolve_spec(body, settings, measured_throughput(queue, store))
     try:
         job, created = queue.submit(spec.model_dump(mode="json"), scenario=spec.scenario, title=spec.title,
                                     idempotency_key=key, max_attempts=settings.max_attempts,
-                                    max_active=settings.max_queue)
+                                    max_active=settings.max_queue, animation=animation)
     except IdempotencyConflict as err:
         raise ProblemError(409, str(err)) from None
     except QueueFull as err:
@@ -53,11 +53,14 @@ async def json_body(request: Request) -> object:
 
 @router.post("/jobs", status_code=202, openapi_extra=SPEC_BODY, responses=problems(401, 409, 413, 415, 422, 503))
 async def submit_job(request: Request, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
-                     store: deps.StoreDep, idempotency_key: IdempotencyKey = None) -> JobDetail:
+                     store: deps.StoreDep, idempotency_key: IdempotencyKey = None,
+                     animation: Annotated[bool, Query(description="Also render images/animation.gif, one "
+                                                      "frame per snapshot (needs off-screen OpenGL).")] = False
+                     ) -> JobDetail:
     """Validate a scenario spec, check it against the service's caps and queue it; 202 with the job, its
     resource `estimate` and its `Location`. A spec over a cap is a 422 naming the field, with the estimate."""
     body = await json_body(request)
-    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, store, response)
+    return await run_in_threadpool(_enqueue, body, idempotency_key, settings, queue, store, response, animation)
 
 
 @router.get("/jobs", responses=problems(401, 422))

@@ -7,7 +7,6 @@ from collections.abc import Iterator
 import pytest
 
 
-
 @pytest.fixture(scope="module")
 def cluster(warm_engine) -> Iterator[object]:
     """LocalCluster(2 workers x 1 thread, processes) on 127.0.0.1, no dashboard; closed after the module.
