@@ -19,6 +19,7 @@ from typing import Any
 from jobs.models import ACTIVE, TERMINAL, Job, JobState, Lease, sources
 
 SCHEMA_VERSION = 2  # 2: jobs.phase (the running attempt's phase) and jobs.animation
+_ADDED_IN_2 = {"phase": "TEXT", "animation": "INTEGER NOT NULL DEFAULT 0"}  # column: SQL definition
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS jobs (
@@ -110,9 +111,11 @@ class JobQueue:
             version = db.execute("PRAGMA user_version").fetchone()[0]
             if version == 0:
                 db.executescript(_SCHEMA)
-            elif version == 1:  # a version-1 database gains the phase and animation columns (off for its jobs)
-                db.execute("ALTER TABLE jobs ADD COLUMN phase TEXT")
-                db.execute("ALTER TABLE jobs ADD COLUMN animation INTEGER NOT NULL DEFAULT 0")
+            elif version == 1:  # a version-1 database gains the columns it lacks (animation off for its jobs)
+                have = {row[1] for row in db.execute("PRAGMA table_info(jobs)")}
+                for column, definition in _ADDED_IN_2.items():
+                    if column not in have:
+                        db.execute(f"ALTER TABLE jobs ADD COLUMN {column} {definition}")
             if version < SCHEMA_VERSION:
                 db.execute(f"PRAGMA user_version={SCHEMA_VERSION}")
 
