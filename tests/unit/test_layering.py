@@ -21,4 +21,6 @@ def test_engine_never_imports_the_service_or_web_stack():
 
 
 def test_numba_options_live_in_one_module():
-    assert _importers("engine", "numba") == ["engine/_jit.py"]
+    # _jit.py sets every Numba option; compiling.py only listens to Numba's compile events (no options)
+    assert _importers("engine", "numba") == ["engine/_jit.py", "engine/compiling.py"]
+    assert "njit" not in (ROOT / "engine/compiling.py").read_text()
