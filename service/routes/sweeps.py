@@ -81,7 +81,7 @@ def _sweep(sweep_id: str, queue: JobQueue):
         raise ProblemError(404, f"no sweep {sweep_id!r}") from None
 
 
-@router.post("/sweeps", status_code=202, responses=problems(401, 413, 415, 422, 503))
+@router.post("/sweeps", status_code=202, responses=problems(400, 401, 413, 415, 422, 503))
 async def submit_sweep(body: SweepRequest, response: Response, settings: deps.SettingsDep, queue: deps.QueueDep,
                        store: deps.StoreDep) -> dict[str, Any]:
     """Validate every point and queue one job per point; 202 with the sweep and its `Location`."""
