@@ -37,8 +37,9 @@ def test_outputs_are_complete(base, tmp_path_factory):
                 "excavated_ratio_percent", "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa"):
         assert key in base
     assert base["failed_particles"] > 0
-    # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell
-    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"]
+    # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell (equal when the
+    # removed cells are contiguous: the two are sums of spacings computed differently, so 1e-9 relative slack)
+    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1 + 1e-9)
     # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
 

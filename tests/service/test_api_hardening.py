@@ -87,6 +87,15 @@ def test_foreign_host_headers_are_400(api):
         assert api.get("/healthz", headers={"host": host}).status_code == 200, host
 
 
+def test_every_operation_documents_the_host_checks_400(api):
+    """The Host check answers before routing, so each operation's OpenAPI entry lists 400 (found by the fuzz)."""
+    paths = api.get("/openapi.json").json()["paths"]
+    undocumented = [f"{method.upper()} {path}" for path, operations in paths.items()
+                    for method, operation in operations.items()
+                    if "JETSPH_ALLOWED_HOSTS" not in operation["responses"].get("400", {}).get("description", "")]
+    assert paths and not undocumented
+
+
 def test_allowed_hosts_extend_the_list(tmp_path):
     with live_app(Settings(data_dir=tmp_path / "a", workers=0, allowed_hosts="jets.example, lab")) as client:
         assert client.get("/healthz", headers={"host": "jets.example:8000"}).status_code == 200
