@@ -18,7 +18,14 @@ Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in
   in m^2 = m^3/m; 3D: x 4, m^3);
 - excavated ratio: removed rock mass / initial rock mass x 100 % (paper 000's "excavated ratio"; the
   rock block is the one simulated, so the ratio depends on the block size, as in the paper);
-- depth/diameter ratio: depth on the axis / entrance diameter (> 1 columnar, < 1 bowl-shaped);
+- depth/diameter ratio: depth on the axis / entrance diameter (a size ratio, not a shape: a narrow V pit
+  exceeds 1, a young column stays below);
+- wall steepness: crater width at half the axis depth / entrance width, both read off the profile as the
+  outer edge of the farthest bin at least that deep (1 a column with vertical walls, 0.87 a hemisphere,
+  0.71 a paraboloid, 0.5 a cone);
+- profile exponent m: least-squares slope of log(depth_axis - depth(r)) against log r over the profile bins
+  inside the crater that are shallower than the axis, the crater floor's shape z ~ r^m (1 a cone, 2 a
+  paraboloid; a flat-floored column has no such bins and no exponent);
 - peak impact pressure: largest Shepard-interpolated pressure at the impact point (0, 0, 0) over the
   time series (sampled 20 times per output interval).
 """
@@ -61,6 +68,22 @@ def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension:
             "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
 
 
+def profile_shape(radius: np.ndarray, depth: np.ndarray, dx: float) -> dict:
+    """Wall steepness and profile exponent of a crater profile (bins of width dx; definitions: module doc).
+    None where the crater is empty (steepness) or has fewer than two floor bins off the axis depth (m)."""
+    axis = float(depth[0]) if len(depth) else 0.0
+    if axis <= 0.0:
+        return {"wall_steepness": None, "profile_exponent": None}
+    outer = radius + 0.5 * dx
+    entrance = float(outer[depth > 0.0].max())
+    half = float(outer[depth >= 0.5 * axis].max())
+    floor = (depth > 0.0) & (depth < axis)
+    exponent = None
+    if floor.sum() >= 2:
+        exponent = float(np.polyfit(np.log(radius[floor]), np.log(axis - depth[floor]), 1)[0])
+    return {"wall_steepness": half / entrance, "profile_exponent": exponent}
+
+
 def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out_dir: Path) -> dict:
     """metrics.json["scenario"] of a waterjet run and DIR/crater_profile.csv (definitions: module doc)."""
     materials = sim.state.materials
@@ -92,6 +115,7 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "crater_volume_unit": "m^2 (area per unit thickness, plane strain)" if dim == 2 else "m^3",
         "excavated_ratio_percent": 100.0 * float(mass[removed].sum() / mass.sum()) if len(mass) else 0.0,
         "depth_to_diameter": geom["depth_m"] / diameter if diameter > 0 else None,
+        **profile_shape(geom["profile_radius_m"], geom["profile_depth_m"], dx),
         "failed_particles": int(failed.sum()),
         "removed_particles": int(removed.sum()),
         "ejected_particles": int(ejected.sum()),
