@@ -27,7 +27,11 @@ Definitions (the rock surface is z = 0, the jet axis x = 0 (, y = 0); r = |x| in
   inside the crater that are shallower than the axis, the crater floor's shape z ~ r^m (1 a cone, 2 a
   paraboloid; a flat-floored column has no such bins and no exponent);
 - peak impact pressure: largest Shepard-interpolated pressure at the impact point (0, 0, 0) over the
-  time series (sampled 20 times per output interval).
+  time series (sampled 20 times per output interval); it averages the water's pressure with the rock's
+  mean stress, so two series separate them: `impact_water_pressure` (water particles only: the load at the
+  stagnation point; its peak is peak_impact_water_pressure_pa) and `impact_rock_sigma_zz` (rock particles
+  only: sigma_zz = -p + s_zz under it, tension positive; its most compressive value is
+  min_impact_rock_sigma_zz_pa).
 """
 from __future__ import annotations
 
@@ -84,6 +88,14 @@ def profile_shape(radius: np.ndarray, depth: np.ndarray, dx: float) -> dict:
     return {"wall_steepness": half / entrance, "profile_exponent": exponent}
 
 
+def series_extreme(rows: list[list[float]], columns: list[str], name: str, reduce) -> float | None:
+    """reduce (np.nanmax / np.nanmin) of a time-series column; None where it is absent or all NaN."""
+    if not rows or name not in columns:
+        return None
+    values = np.array(rows, dtype=float)[:, columns.index(name)]
+    return float(reduce(values)) if np.isfinite(values).any() else None
+
+
 def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out_dir: Path) -> dict:
     """metrics.json["scenario"] of a waterjet run and DIR/crater_profile.csv (definitions: module doc)."""
     materials = sim.state.materials
@@ -121,6 +133,8 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "ejected_particles": int(ejected.sum()),
         "rock_particles": int(rock.sum()),
         "peak_impact_pressure_pa": peak,
+        "peak_impact_water_pressure_pa": series_extreme(rows, columns, "impact_water_pressure", np.nanmax),
+        "min_impact_rock_sigma_zz_pa": series_extreme(rows, columns, "impact_rock_sigma_zz", np.nanmin),
         "max_von_mises_intact_pa": float(von_mises[intact].max()) if intact.any() else 0.0,
         "max_principal_stress_intact_pa": float(principal[intact].max()) if intact.any() else 0.0,
         "counts_are_for": "the simulated half (2D) / quarter (3D) model; lengths, volume and ratio for the full jet",

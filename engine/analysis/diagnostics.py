@@ -4,12 +4,17 @@ from __future__ import annotations
 import numpy as np
 
 from engine._jit import parallel_kernel, prange
-from engine.particles.fields import DYNAMIC, ENERGY, GPLANE, KIND, MASS, POS, PRES, RHO, VEL
+from engine.materials.table import IS_SOLID
+from engine.particles.fields import DYNAMIC, ENERGY, GPLANE, KIND, MASS, MAT, POS, PRES, RHO, SDEV, VEL
 from engine.sph.kernels import kernel_value
 from engine.sph.neighbours import neighbour_rows
 
 TOTAL_COLUMNS = ("total_mass", "momentum_x", "momentum_y", "momentum_z", "kinetic_energy", "internal_energy")
-PROBE_QUANTITIES = ("pressure", "velocity_x", "velocity_y", "velocity_z")
+# pressure and velocity of all dynamic particles; then the water pressure of fluid particles only (at the
+# stagnation point of a jet: the load on the rock) and sigma_zz = -p + s_zz of solid particles only (the rock's
+# normal stress under it; tension positive), each Shepard-normalised over its own particles
+PROBE_QUANTITIES = ("pressure", "velocity_x", "velocity_y", "velocity_z", "water_pressure", "rock_sigma_zz")
+N_PROBE_QUANTITIES = len(PROBE_QUANTITIES)
 
 
 @parallel_kernel
@@ -31,14 +36,15 @@ def reduce_totals(real, ints, n, out):
 
 
 @parallel_kernel
-def interpolate_probes(real, ints, grid, probes, prm, out):
-    """Shepard-interpolated pressure [Pa] and velocity [m/s] of dynamic particles at each probe (NaN when
-    no particle is within the kernel support). out: (n_probes, 4)."""
+def interpolate_probes(real, ints, grid, probes, table, prm, out):
+    """PROBE_QUANTITIES at each probe: Shepard-interpolated pressure [Pa] and velocity [m/s] of dynamic
+    particles, water pressure [Pa] of fluid ones, sigma_zz [Pa] of solid ones (NaN when no such particle is
+    within the kernel support). out: (n_probes, N_PROBE_QUANTITIES)."""
     for k in prange(probes.shape[0]):
         ranges = np.empty((2, 25), dtype=np.int64)
         x, y, z = probes[k, 0], probes[k, 1], probes[k, 2]
         n_ranges = neighbour_rows(x, y, z, grid, prm.support, ranges)
-        wsum = p = vx = vy = vz = 0.0
+        wsum = p = vx = vy = vz = w_fluid = p_fluid = w_solid = szz_solid = 0.0
         for rr in range(n_ranges):
             for j in range(ranges[0, rr], ranges[1, rr]):
                 if ints[KIND, j] != DYNAMIC:
@@ -52,7 +58,16 @@ def interpolate_probes(real, ints, grid, probes, prm, out):
                 vx += w * real[VEL, j]
                 vy += w * real[VEL + 1, j]
                 vz += w * real[VEL + 2, j]
+                if table[ints[MAT, j], IS_SOLID] != 0.0:
+                    w_solid += w
+                    szz_solid += w * (real[SDEV + 2, j] - real[PRES, j])
+                else:
+                    w_fluid += w
+                    p_fluid += w * real[PRES, j]
+        out[k, :] = np.nan
         if wsum > 0.0:
             out[k, 0], out[k, 1], out[k, 2], out[k, 3] = p / wsum, vx / wsum, vy / wsum, vz / wsum
-        else:
-            out[k, :] = np.nan
+        if w_fluid > 0.0:
+            out[k, 4] = p_fluid / w_fluid
+        if w_solid > 0.0:
+            out[k, 5] = szz_solid / w_solid

@@ -9,8 +9,15 @@ applied exactly as v *= exp(-zeta dt) after each step (stable for any dt). The l
 over L: its damping per unit face area, rho int zeta dd = k rho c / 3, equals the Lysmer & Kuhlemeyer
 (1969, J. Eng. Mech. Div. ASCE 95) viscous boundary rho c_P (normal), rho c_S (tangential), which absorbs a
 normally incident plane wave exactly, when k = 3; the quadratic ramp keeps the impedance change smooth.
-Much stiffer layers (k >> 3) act as a clamped end and reflect again. Static loads are untouched (zeta
-multiplies velocity), so walls behind the layer still hold the block.
+Much stiffer layers (k >> 3) act as a clamped end and reflect again.
+
+The layer must end in a free face: a fixed wall behind it clamps the particles next to it, where damping
+velocity cannot take a wave out (measured on the bar of tests/physics/test_absorbing.py: a 1 mm layer in
+front of a wall returned 47 % of a 1 mm pulse's energy and 95 % of a 4 mm one's). So a layer that damps
+only solids releases the wall particles behind its face (walls_behind_solid_layers, applied when the
+state is assembled): the layer's dashpot holds the block statically instead, as a semi-infinite medium does
+(under a steady traction sigma its face creeps at sigma / (rho c_P), e.g. 1 m/s under 7 MPa in sandstone).
+A layer that also damps a fluid keeps its walls (they contain the fluid).
 """
 from __future__ import annotations
 
@@ -20,7 +27,7 @@ from typing import NamedTuple
 import numpy as np
 
 from engine._jit import parallel_kernel, prange
-from engine.materials.table import RHO0, SHEAR, SOUND
+from engine.materials.table import IS_SOLID, RHO0, SHEAR, SOUND
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, POS, VEL
 
 AXES = {"x": 0, "y": 1, "z": 2}
@@ -48,6 +55,17 @@ def absorbing_layers(layers, material_names: tuple[str, ...]) -> AbsorbingLayers
                            inward=np.array([1.0 if l.side == "lower" else -1.0 for l in layers], dtype=np.float64),
                            thickness=np.array([l.thickness for l in layers], dtype=np.float64),
                            strength=np.array([l.strength for l in layers], dtype=np.float64), mask=mask)
+
+
+def walls_behind_solid_layers(points: np.ndarray, layers: AbsorbingLayers, table: np.ndarray) -> np.ndarray:
+    """Mask of wall points beyond the face of a layer that damps solid materials only (they are not built)."""
+    behind = np.zeros(len(points), dtype=bool)
+    for k in range(layers.axis.size):
+        damped = layers.mask[k, : len(table)] != 0
+        if not damped.any() or not (table[damped, IS_SOLID] != 0.0).all():
+            continue
+        behind |= layers.inward[k] * (points[:, layers.axis[k]] - layers.face[k]) < 0.0
+    return behind
 
 
 @parallel_kernel

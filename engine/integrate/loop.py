@@ -25,7 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from engine._jit import parallel_kernel, prange, serial
-from engine.analysis.diagnostics import interpolate_probes, reduce_totals
+from engine.analysis.diagnostics import N_PROBE_QUANTITIES, interpolate_probes, reduce_totals
 from engine.boundaries.absorbing import damp_absorbing_layers
 from engine.boundaries.inflow import advance_inflow
 from engine.boundaries.periodic import add_periodic_images, wrap_periodic
@@ -86,7 +86,7 @@ def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, classes, prm, geo)
 
 
 @serial
-def _sample(real, ints, n, grid, prm, geo, clock, counters, diag):
+def _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag):
     row = counters[ROWS]
     if row >= diag.shape[0]:
         return
@@ -97,10 +97,10 @@ def _sample(real, ints, n, grid, prm, geo, clock, counters, diag):
     diag[row, 2:8] = totals
     n_probes = geo.probes.shape[0]
     if n_probes > 0:
-        values = np.empty((n_probes, 4))
-        interpolate_probes(real, ints, grid, geo.probes, prm, values)
+        values = np.empty((n_probes, N_PROBE_QUANTITIES))
+        interpolate_probes(real, ints, grid, geo.probes, table, prm, values)
         for k in range(n_probes):
-            diag[row, 8 + 4 * k: 12 + 4 * k] = values[k]
+            diag[row, 8 + N_PROBE_QUANTITIES * k: 8 + N_PROBE_QUANTITIES * (k + 1)] = values[k]
     counters[ROWS] = row + 1
 
 
@@ -116,7 +116,7 @@ def initialise(bufs, grid, table, classes, prm, geo, clock, counters, diag):
     dt, limit = stable_dt(bufs.real, bufs.ints, n, table, prm, bufs.flags)
     clock[DT] = dt
     counters[BINDING] = limit
-    _sample(bufs.real, bufs.ints, n, grid, prm, geo, clock, counters, diag)
+    _sample(bufs.real, bufs.ints, n, grid, table, prm, geo, clock, counters, diag)
 
 
 @serial
@@ -146,7 +146,7 @@ def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_inte
         clock[DT] = new_dt
         counters[BINDING] = limit
         if clock[T] >= clock[NEXT_SAMPLE] * (1.0 - 1e-12):
-            _sample(cur_r, cur_i, n, grid, prm, geo, clock, counters, diag)
+            _sample(cur_r, cur_i, n, grid, table, prm, geo, clock, counters, diag)
             clock[NEXT_SAMPLE] += sample_interval
     if swapped:
         _copy(cur_r, bufs.real, n)

@@ -8,7 +8,7 @@ from typing import Callable
 import numpy as np
 
 from engine import errors
-from engine.analysis.diagnostics import PROBE_QUANTITIES, TOTAL_COLUMNS
+from engine.analysis.diagnostics import N_PROBE_QUANTITIES, PROBE_QUANTITIES, TOTAL_COLUMNS
 from engine.integrate import loop
 from engine.integrate.timestep import LIMIT_NAMES
 from engine.io.files import atomic_file
@@ -33,7 +33,7 @@ class Simulation:
         spec = state.spec
         self.sample_interval = spec.output_interval / SAMPLES_PER_OUTPUT
         n_rows = int(np.ceil(spec.end_time / self.sample_interval)) + 8
-        self.diag = np.full((n_rows, 8 + 4 * len(state.probe_names)), np.nan)
+        self.diag = np.full((n_rows, 8 + N_PROBE_QUANTITIES * len(state.probe_names)), np.nan)
         self.rows_taken = 0
         self._steps_per_chunk = 16
 

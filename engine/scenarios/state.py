@@ -1,12 +1,12 @@
 """The built particle set of a scenario (InitialState) and the assembly every scenario builder shares."""
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from engine import errors
-from engine.boundaries.absorbing import absorbing_layers
+from engine.boundaries.absorbing import absorbing_layers, walls_behind_solid_layers
 from engine.boundaries.inflow import Inflow, no_inflow
 from engine.boundaries.periodic import periodic_axes
 from engine.boundaries.setup import Geometry
@@ -93,7 +93,11 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
     """Pack particle blocks into buffers sized for ghosts and `extra_capacity` more particles.
 
     `inflow` is the nozzle (engine.boundaries.inflow) whose buffer particles are blocks of kind INFLOW; `absorbing` lists the spec's
-    AbsorbingLayer models (engine.boundaries.absorbing); `periodic` the (axis, lower, upper) of periodic axes."""
+    AbsorbingLayer models (engine.boundaries.absorbing; wall particles behind a solid's layer are left out, so
+    the layer ends in a free face); `periodic` the (axis, lower, upper) of periodic axes."""
+    layers = absorbing_layers(absorbing or [], materials.names)
+    blocks = [replace(b, points=b.points[~walls_behind_solid_layers(b.points, layers, materials.table)])
+              if b.kind == WALL else b for b in blocks]
     points = np.concatenate([b.points for b in blocks])
     n = len(points)
     support = SUPPORT * spec.numerics.smoothing_ratio * spec.particle_spacing
@@ -129,7 +133,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
                       flags=errors.new_flags())
     probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
     geometry = Geometry(symmetry=symmetry_planes(planes), periodic=periodic_axes(periodic),
-                        absorbing=absorbing_layers(absorbing or [], materials.names),
+                        absorbing=layers,
                         inflow=inflow or no_inflow(), probes=probes)
     info = {"smoothing_length_m": prm.h, "particles": n, "dynamic_particles": int(sum(
         len(b.points) for b in blocks if b.kind == DYNAMIC)), "wall_particles": int(sum(

@@ -2,7 +2,9 @@
 
 Layout (half model in 2D on the symmetry plane x = 0, quarter model in 3D on x = 0 and y = 0):
 - rock: lattice filling 0 <= x (, y) <= W/2, -D <= z <= 0; its top z = 0 is a free surface;
-- walls: `wall_layers` of fixed particles under the block and beside its far side(s);
+- walls: `wall_layers` of fixed particles under the block and beside its far side(s), unless
+  `absorbing_thickness` > 0 puts non-reflecting layers there: a layer ends in a free face, so assembly
+  leaves out the walls behind it (engine.boundaries.absorbing) and its dashpot holds the block;
 - nozzle: a buffer of INFLOW particles, 0 <= r <= d/2, from the exit z = standoff up one buffer length,
   moving at -v; released as water when crossing the exit and refilled upstream until the jet stops;
 - optionally the jet column already in flight between the exit and 2 dx above the rock;
@@ -99,7 +101,8 @@ def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _absorbing_layers(spec: WaterjetSpec, half: float, depth: float) -> list[AbsorbingLayer]:
-    """Sponge layers of the rock at the far side(s) x (and y) = half width and the bottom z = -depth."""
+    """Non-reflecting layers of the rock at the far side(s) x (and y) = half width and the bottom z = -depth
+    (they release the walls behind them)."""
     if spec.absorbing_thickness <= 0.0:
         return []
     faces = [("x", "upper", half), ("z", "lower", -depth)] + ([("y", "upper", half)] if spec.dimension == 3 else [])

@@ -1,16 +1,16 @@
 """Non-reflecting boundary (engine.boundaries.absorbing) against 1D elastic wave theory.
 
-A 2 mm striker hits a Kimachi sandstone bar (plane strain, 8 mm high) at v0: a compressive pulse twice the
+A striker hits a Kimachi sandstone bar (plane strain, 8 mm high) at v0: a compressive pulse twice the
 striker long runs down the bar at cP (Graff, "Wave Motion in Elastic Solids", 1975, §2.1). At a free end it
-reflects whole (reflection coefficient -1); through a matched Lysmer–Kuhlemeyer boundary nothing returns.
-Read at 16 us, when the pulse reflected at x = 20 mm is back in the middle of the bar, the kinetic energy in
-x < 16 mm of three runs: a 60 mm bar (the control: nothing reflected yet, the same incident pulse and its
-lateral ringing), the 20 mm bar with a free end, and the 20 mm bar with an absorbing layer at its end.
-Reflected energy fraction R = (E_layer - E_control) / (E_free - E_control): 1 for the free end by
-construction, 0 for a perfect boundary. Measured (dx 0.2 mm, k = 3): 0.4 mm layer (2 dx) 0.9 %, 4 mm layer
--2.7 % (below the control: the layer also takes lateral ringing that reaches it); the tolerance is 5 %. A
-layer ten times too stiff (k = 30) must reflect more than 5 % (measured 40 %; k = 1, too soft: 25 %), so the
-test can fail.
+reflects whole (reflection coefficient -1), at a rigid wall whole too (+1); through a matched
+Lysmer–Kuhlemeyer boundary nothing returns. Read at 16 us, when the pulse reflected at x = 20 mm is back in
+the middle of the bar, the kinetic energy in x < 16 mm of three runs: a 60 mm bar (the control: nothing
+reflected yet, the same incident pulse and its lateral ringing), the 20 mm bar with a free end, and the
+20 mm bar with its end treated. Reflected energy fraction R = (E_end - E_control) / (E_free - E_control):
+1 for the free end by construction, 0 for a perfect boundary; the tolerance is 5 %.
+
+Pulses: short, 1.2 mm (a 0.6 mm striker: wavelength 6 dx) and long, 4 mm (a 2 mm striker, four times the
+1 mm layer of the wall-backed cases). Measured values are in each test's docstring.
 """
 from __future__ import annotations
 
@@ -19,22 +19,27 @@ import pytest
 
 from engine.integrate.simulation import Simulation
 from engine.scenarios import build
-from engine.spec.models import AbsorbingLayer, BoxBody, CustomSpec
+from engine.spec.models import AbsorbingLayer, BoxBody, CustomSpec, WallBox
 from engine.spec.presets import preset
 
 V0 = 2.0  # striker speed [m/s] (strain ~ 1e-3: linear)
 DX = 2.0e-4  # [m]
-LENGTH, STRIKER, HALF_HEIGHT, READ_UPTO = 0.02, 0.002, 0.004, 0.016  # [m]
+LENGTH, HALF_HEIGHT, READ_UPTO = 0.02, 0.004, 0.016  # [m]
 T_READ = 1.6e-5  # [s]
+SHORT, LONG = 3 * DX, 0.002  # striker lengths [m]: pulses of 6 dx and 20 dx
+LAYER = 1.0e-3  # [m] the wall-backed layer (5 dx)
 
 
-def _kinetic_energy_fraction(layers, length=LENGTH) -> float:
-    """Kinetic energy in x < READ_UPTO at T_READ over the striker's initial kinetic energy."""
+def _kinetic_energy_fraction(striker, layers=(), wall=False, length=LENGTH) -> float:
+    """Kinetic energy in x < READ_UPTO at T_READ over the striker's initial kinetic energy; `wall` puts 3 layers
+    of fixed wall particles against the bar's end."""
     rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    walls = [WallBox(lower=(length, -HALF_HEIGHT - 3 * DX), upper=(length + 3 * DX, HALF_HEIGHT + 3 * DX))] if wall \
+        else []
     spec = CustomSpec(
         dimension=2, particle_spacing=DX, end_time=T_READ, output_interval=T_READ, gravity=0.0,
-        materials={"rock": rock}, absorbing_layers=layers,
-        bodies=[BoxBody(material="rock", lower=(-STRIKER, -HALF_HEIGHT), upper=(0.0, HALF_HEIGHT), velocity=(V0, 0.0)),
+        materials={"rock": rock}, absorbing_layers=list(layers), walls=walls,
+        bodies=[BoxBody(material="rock", lower=(-striker, -HALF_HEIGHT), upper=(0.0, HALF_HEIGHT), velocity=(V0, 0.0)),
                 BoxBody(material="rock", lower=(0.0, -HALF_HEIGHT), upper=(length, HALF_HEIGHT))])
     sim = Simulation(build(spec))
     sim.initialise()
@@ -47,20 +52,38 @@ def _kinetic_energy_fraction(layers, length=LENGTH) -> float:
 
 @pytest.fixture(scope="module")
 def references():
-    return _kinetic_energy_fraction([], length=0.06), _kinetic_energy_fraction([])
+    """(control, free end) energy fractions per striker length."""
+    return {s: (_kinetic_energy_fraction(s, length=0.06), _kinetic_energy_fraction(s)) for s in (SHORT, LONG)}
 
 
-def _reflected(references, **layer) -> float:
-    control, free = references
+def _reflected(references, striker, wall=False, **layer) -> float:
+    control, free = references[striker]
     assert free > control + 0.1, references  # the free end's reflection is there to be absorbed
-    e = _kinetic_energy_fraction([AbsorbingLayer(axis="x", side="upper", face=LENGTH, **layer)])
+    layers = [AbsorbingLayer(axis="x", side="upper", face=LENGTH, **layer)] if layer else []
+    e = _kinetic_energy_fraction(striker, layers, wall=wall)
     return (e - control) / (free - control)
 
 
 @pytest.mark.parametrize("thickness", [2 * DX, 20 * DX])
 def test_matched_layer_lets_the_pulse_out(references, thickness):
-    assert _reflected(references, thickness=thickness) < 0.05
+    """Free end, long pulse. Measured (k = 3): 0.4 mm layer (2 dx) 0.9 %, 4 mm layer -2.7 % (below the
+    control: the layer also takes lateral ringing that reaches it)."""
+    assert _reflected(references, LONG, thickness=thickness) < 0.05
+
+
+@pytest.mark.parametrize("striker", [SHORT, LONG])
+def test_wall_backed_layer_lets_the_pulse_out(references, striker):
+    """A 1 mm layer in front of a wall: the layer releases the wall behind it and ends in a free face, so the
+    pulse leaves whatever backed the block (before: 47 % of a 1 mm pulse, 95 % of a 4 mm pulse returned).
+    Measured: see the module's report in README (short and long pulse)."""
+    assert abs(_reflected(references, striker, wall=True, thickness=LAYER)) < 0.05
+
+
+def test_bare_wall_reflects(references):
+    """Control of the wall-backed case: without a layer the wall is built and returns the pulse (R ~ 1)."""
+    assert _reflected(references, LONG, wall=True) > 0.5
 
 
 def test_stiff_layer_reflects(references):
-    assert _reflected(references, thickness=20 * DX, strength=30.0) > 0.05
+    """A layer ten times too stiff (k = 30) acts as a clamped end: measured 40 % (k = 1, too soft: 25 %)."""
+    assert _reflected(references, LONG, thickness=20 * DX, strength=30.0) > 0.05

@@ -5,7 +5,8 @@ criterion a bowl (depth/diameter ordered accordingly, Figs. 6-7); fractured part
 with the eq. 19 repulsion and stay in the hole without it (§4.1); plus two sanity results: a faster
 jet digs deeper, and a jet whose stagnation pressure 0.5 rho v^2 is far below the rock strength
 breaks nothing. The blocks are small (4 x 3 mm) and the runs short (tens of microseconds of jet), so
-these check orderings, not the paper's numbers.
+these check orderings, not the paper's numbers; a 0.8 mm non-reflecting layer at the far side and bottom
+(engine.boundaries.absorbing, ending in a free face) keeps the impact's waves from returning.
 """
 from __future__ import annotations
 
@@ -16,7 +17,7 @@ from engine.spec.materials import FailureSpec
 from engine.spec.models import WaterjetSpec
 
 SMALL = dict(dimension=2, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, standoff=1.0e-3, rock_width=4.0e-3,
-             rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5)
+             rock_depth=3.0e-3, end_time=1.5e-5, output_interval=1.5e-5, absorbing_thickness=8.0e-4)
 
 
 def _run(tmp_path_factory, name: str, **fields) -> dict:
@@ -34,13 +35,20 @@ def base(tmp_path_factory):
 
 def test_outputs_are_complete(base, tmp_path_factory):
     for key in ("crater_depth_m", "entrance_diameter_m", "entrance_equivalent_diameter_m", "crater_volume",
-                "excavated_ratio_percent", "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa"):
+                "excavated_ratio_percent", "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa",
+                "wall_steepness", "profile_exponent", "peak_impact_water_pressure_pa", "min_impact_rock_sigma_zz_pa"):
         assert key in base
     assert base["failed_particles"] > 0
     # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell
     assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"]
     # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
+    # the two impact series apart: the water's stagnation-point pressure reaches at least the stagnation
+    # pressure and stays under 1.5 x the water hammer rho_w c_w v (c_w = 1480 m/s: 363 MPa; measured 416 MPa
+    # in the first 2 us); the rock under it is compressed (sigma_zz < 0; measured -336 MPa) by at most that
+    water, szz = base["peak_impact_water_pressure_pa"], base["min_impact_rock_sigma_zz_pa"]
+    assert 0.5 * 1000 * 244.9 ** 2 < water < 1.5 * 1000 * 1480 * 244.9
+    assert -1.5 * 1000 * 1480 * 244.9 < szz < 0.0
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
@@ -95,5 +103,5 @@ def test_weak_jet_breaks_nothing(tmp_path_factory):
 def test_quarter_model_3d_runs(tmp_path_factory):
     """3D quarter model on planes x = 0, y = 0 (coarse, 3 us): runs and reports the crater metrics."""
     m = _run(tmp_path_factory, "q3d", dimension=3, particle_spacing=2.0e-4, rock_width=2.4e-3, rock_depth=1.6e-3,
-             end_time=3.0e-6, output_interval=3.0e-6)
+             end_time=3.0e-6, output_interval=3.0e-6, absorbing_thickness=2.0e-4)
     assert m["crater_volume_unit"] == "m^3" and m["rock_particles"] > 0

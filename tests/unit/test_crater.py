@@ -119,3 +119,15 @@ def test_rock_that_left_through_the_outflow_still_counts_as_removed():
     out = waterjet_metrics(spec, sim, [], ["time"], Path(tempfile.mkdtemp()))
     assert out["removed_particles"] == 1
     assert out["excavated_ratio_percent"] == pytest.approx(50.0)
+
+
+def test_impact_series_extremes():
+    """The water pressure's peak and the rock sigma_zz's most compressive value, NaN rows skipped; None for a
+    missing or all-NaN column."""
+    from engine.analysis.crater import series_extreme
+    columns = ["time", "impact_water_pressure", "impact_rock_sigma_zz"]
+    rows = [[0.0, np.nan, np.nan], [1.0, 3.0e8, -2.0e8], [2.0, 1.0e8, -5.0e7]]
+    assert series_extreme(rows, columns, "impact_water_pressure", np.nanmax) == 3.0e8
+    assert series_extreme(rows, columns, "impact_rock_sigma_zz", np.nanmin) == -2.0e8
+    assert series_extreme(rows[:1], columns, "impact_water_pressure", np.nanmax) is None
+    assert series_extreme(rows, ["time"], "impact_water_pressure", np.nanmax) is None
