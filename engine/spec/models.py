@@ -84,7 +84,8 @@ class Probe(Frozen):
 
 class AbsorbingLayer(Frozen):
     """A non-reflecting boundary: a sponge layer inside a face of the model that lets waves out
-    (engine.boundaries.absorbing). Put it in front of a wall to keep the static support."""
+    (engine.boundaries.absorbing). A layer that damps only solids ends in a free face: walls behind its face
+    are not built and its dashpot holds the body instead."""
 
     axis: Literal["x", "y", "z"] = Field(description="Normal axis of the face (y only in 3D).")
     side: Literal["lower", "upper"] = Field(description="'lower': the face bounds the model from below on "
@@ -313,9 +314,10 @@ class WaterjetSpec(ScenarioBase):
     rock_depth: float | None = Field(None, gt=0, description="Depth of the rock block below the surface [m]; "
                                      "None: 5 nozzle diameters.")
     absorbing_thickness: float = Field(0.0, ge=0, description="Thickness [m] of the non-reflecting (sponge) "
-                                       "layer inside the block's far side(s) and bottom, in front of the walls, "
-                                       "so the impact's stress waves leave as from a semi-infinite rock; 0: "
-                                       "the walls reflect them.")
+                                       "layer inside the block's far side(s) and bottom, ending in a "
+                                       "free face (no walls are built behind it; its dashpot holds the "
+                                       "block), so the impact's stress waves leave as from a semi-infinite "
+                                       "rock; 0: walls hold the block and reflect them.")
     rock: str = Field("kimachi_sandstone", description="Name of an elastic material preset (jetsph presets).")
     rock_overrides: dict[str, float | str | dict] = Field(
         default_factory=dict, description="Fields of the rock preset to override (SI, e.g. young_modulus).", json_schema_extra=ADVANCED)

@@ -36,11 +36,12 @@ def base(tmp_path_factory):
 def test_outputs_are_complete(base, tmp_path_factory):
     for key in ("crater_depth_m", "entrance_diameter_m", "entrance_equivalent_diameter_m", "crater_volume",
                 "excavated_ratio_percent", "depth_to_diameter", "failed_particles", "peak_impact_pressure_pa",
-                "wall_steepness", "profile_exponent", "peak_impact_water_pressure_pa", "min_impact_rock_sigma_zz_pa"):
+                "wall_steepness", "profile_exponent", "peak_impact_water_pressure_pa",
+                "min_impact_rock_sigma_zz_pa"):
         assert key in base
     assert base["failed_particles"] > 0
     # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell
-    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"]
+    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)  # rounding
     # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
     # the two impact series apart: the water's stagnation-point pressure reaches at least the stagnation

@@ -43,13 +43,14 @@ SHAPES = {  # removed cells of a 2D half model (r, d: cell centre radius and dep
 }
 
 
-@pytest.mark.parametrize("name, steepness, exponent", [("column", 1.0, None), ("hemisphere", np.sqrt(3) / 2, None),
-                                                       ("paraboloid", np.sqrt(0.5), 2.0), ("cone", 0.5, 1.0)])
+@pytest.mark.parametrize("name, steepness, exponent", [
+    ("column", 1.0, None), ("hemisphere", np.sqrt(3) / 2, None), ("paraboloid", np.sqrt(0.5), 2.0),
+    ("cone", 0.5, 1.0)])
 def test_shape_metrics_of_hand_made_craters(name, steepness, exponent):
     """wall_steepness = width at half depth / entrance width: analytic sqrt(1 - 1/2^(1/m)) for z ~ r^m floors
-    (1 column, 0.87 hemisphere, 0.71 paraboloid, 0.5 cone) within the lattice's staircase, 1/R = 0.025 (measured
-    1.0, 0.875, 0.725, 0.513); the fitted exponent within 10 % (measured 1.92 paraboloid, 1.07 cone; 2.12 for
-    the hemisphere, whose floor is paraboloidal near the axis; none for the flat-floored column)."""
+    (1 column, 0.87 hemisphere, 0.71 paraboloid, 0.5 cone) within the lattice's staircase, 1/R = 0.025
+    (measured 1.0, 0.875, 0.725, 0.513); the fitted exponent within 10 % (measured 1.92 paraboloid, 1.07 cone;
+    2.12 for the hemisphere, whose floor is paraboloidal near the axis; none for the flat-floored column)."""
     pos0 = _lattice(60, 60)
     g = crater_geometry(pos0, SHAPES[name](pos0[:, 0], -pos0[:, 2]), 1.0, 2)
     shape = profile_shape(g["profile_radius_m"], g["profile_depth_m"], 1.0)
@@ -67,7 +68,8 @@ def test_shape_metrics_tell_a_v_pit_from_a_column():
     r, d = pos0[:, 0], -pos0[:, 2]
     v_pit = crater_geometry(pos0, d < 3 * 10 * (1 - r / 10), 1.0, 2)
     column = crater_geometry(pos0, (r < 20) & (d < 10), 1.0, 2)
-    assert v_pit["depth_m"] / v_pit["entrance_diameter_m"] > 1 > column["depth_m"] / column["entrance_diameter_m"]
+    ratio = {k: g["depth_m"] / g["entrance_diameter_m"] for k, g in (("v", v_pit), ("column", column))}
+    assert ratio["v"] > 1 > ratio["column"]
     v_shape = profile_shape(v_pit["profile_radius_m"], v_pit["profile_depth_m"], 1.0)
     c_shape = profile_shape(column["profile_radius_m"], column["profile_depth_m"], 1.0)
     assert v_shape["wall_steepness"] == pytest.approx(0.5, abs=0.1)
@@ -75,7 +77,8 @@ def test_shape_metrics_tell_a_v_pit_from_a_column():
 
 
 def test_empty_crater_has_no_shape():
-    assert profile_shape(np.array([0.5, 1.5]), np.zeros(2), 1.0) == {"wall_steepness": None, "profile_exponent": None}
+    shape = profile_shape(np.array([0.5, 1.5]), np.zeros(2), 1.0)
+    assert shape == {"wall_steepness": None, "profile_exponent": None}
 
 
 def test_equivalent_entrance_counts_area_not_the_farthest_cell():
