@@ -40,8 +40,8 @@ def test_outputs_are_complete(base, tmp_path_factory):
                 "min_impact_rock_sigma_zz_pa"):
         assert key in base
     assert base["failed_particles"] > 0
-    # 2D: the removed top-layer width can at most span the axis to the farthest removed top cell
-    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)  # rounding
+    # 2D: the removed top-layer width spans at most the axis to the farthest removed top cell (to rounding)
+    assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)
     # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
     # the two impact series apart: the water's stagnation-point pressure reaches at least the stagnation
@@ -53,14 +53,17 @@ def test_outputs_are_complete(base, tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
-                   "0.18 (critical strain 0.06) vs 0.35 (travel distance 6 um) at 15 us; the early crater "
-                   "is made by the impact's reverberating waves in a 4 x 3 mm block, not by the sustained "
-                   "jet the paper's figures show")
+                   "0.31 (critical strain 0.06) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
+                   "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
+                   "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
+                   "(600 of 1200 rock particles, the crater reaches the bottom: wall_steepness 1.0), "
+                   "unlike the sustained-jet craters of the paper's figures")
 def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
     """Paper 000 Figs. 6-7: depth/diameter(critical strain) > depth/diameter(travel distance).
 
     Travel threshold 6 um (0.06 dx): without failure, the impact displaces the rock under the jet by
-    4-14 um in these 15 us, so this threshold fails the impact zone (not the whole block)."""
+    4-14 um in these 15 us with bare walls, so this threshold failed the impact zone there (not the whole
+    block); through the non-reflecting layers the outgoing wave displaces all of the block by more."""
     travel = _run(tmp_path_factory, "travel", failure=FailureSpec(criterion="travel_distance", threshold=6.0e-6))
     assert base["depth_to_diameter"] > travel["depth_to_diameter"], (base, travel)
 
@@ -68,7 +71,8 @@ def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
 def test_repulsion_ejects_fractured_particles(base, tmp_path_factory):
     """Paper 000 §4.1: with eq. 19 off, fewer fractured particles leave their sites (removed count).
 
-    Measured: 50 removed with D = v^2, 47 without (15 us): ordered as the paper says, small margin."""
+    Measured: 50 removed with D = v^2, 47 without (15 us; the same with and without the non-reflecting
+    layers): ordered as the paper says, small margin."""
     off = _run(tmp_path_factory, "norepulsion", repulsion_strength=0.0)
     assert base["removed_particles"] > off["removed_particles"], (base, off)
 
@@ -88,7 +92,8 @@ def test_spec_validation():
 
 
 def test_faster_jet_digs_deeper(base, tmp_path_factory):
-    """150 m/s (11 MPa stagnation) against 244.9 m/s: measured 0 vs 0.5 mm depth at 15 us."""
+    """150 m/s (11 MPa stagnation) against 244.9 m/s: measured 0 vs 0.8 mm depth at 15 us (0 vs 0.5 mm
+    with bare walls, no layers)."""
     slow = _run(tmp_path_factory, "slow", driving_pressure=None, jet_velocity=150.0)
     assert base["crater_depth_m"] > slow["crater_depth_m"], (base, slow)
 
