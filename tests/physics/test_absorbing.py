@@ -73,7 +73,7 @@ def test_matched_layer_lets_the_pulse_out(references, thickness):
     assert _reflected(references, LONG, thickness=thickness) < 0.05
 
 
-@pytest.mark.parametrize("striker", [SHORT, LONG])
+@pytest.mark.parametrize("striker", [SHORT, LONG], ids=["short_pulse", "long_pulse"])
 def test_wall_backed_layer_lets_the_pulse_out(references, striker):
     """A 1 mm layer in front of a wall: the layer releases the wall behind it and ends in a free face, so the
     pulse leaves whatever backed the block (before: 47 % of a 1 mm pulse, 95 % of a 4 mm pulse returned).
