@@ -7,8 +7,10 @@ V_f c0 (V_f = 0.001, c0 = sqrt(K / rho): 0.057 m/s, tip amplitude 2.3 mm, linear
 omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)), kL = 1.875 (as in Gray et al.), period T = 0.2540 s. The
 period is read from the zero crossings of the tip speed (T/4 and 3T/4). SPH under-resolves the bending stiffness near the free faces (kernel truncation over
 2.6 dx of a 10 dx plate) and smears the clamp, so the period converges from above as dx shrinks.
-Measured: dx = H/10: +19.6 %, dx = H/16: +13.4 %; first-order extrapolation to dx = 0: +3.2 %.
-Tolerances: the error must shrink by at least 20 % under the 1.6x refinement (convergence), and the
+Measured: dx = H/8: +23.9 %, dx = H/12: +16.6 %; first-order extrapolation to dx = 0: +2.0 % (before, at
+H/10 and H/16: +19.6 %, +13.4 %, +3.2 %; the coarser pair costs 2.5x less CI time, and the run stops at 0.8 T,
+past the 3T/4 crossing). Tolerances: the error must shrink by at least 20 % under the 1.5x refinement
+(convergence), and the
 extrapolated period must be within 5 % of theory (Timoshenko shear and rotary inertia alone lower the
 frequency ~1-2 % at L/H = 10).
 """
@@ -31,6 +33,8 @@ KL = 1.875104
 K = KL / L
 OMEGA = math.sqrt(E * H ** 2 * K ** 4 / (12.0 * RHO * (1.0 - NU ** 2)))
 PERIOD = 2.0 * math.pi / OMEGA
+END = 0.8 * PERIOD  # past the 3T/4 zero crossing the period is read from [s]
+SAMPLES = 128  # tip-speed samples up to END (160 per period) [-]
 V_TIP = 0.001 * math.sqrt(E / (3.0 * (1.0 - 2.0 * NU)) / RHO)  # [m/s]
 
 
@@ -44,7 +48,7 @@ def _period(dx: float) -> tuple[float, float]:
     """(measured period [s], largest displacement of a held particle [m])."""
     plate = ElasticMaterial(density=RHO, young_modulus=E, poisson_ratio=NU, av_alpha=1.0, av_beta=1.0,
                             artificial_stress=0.3)
-    spec = CustomSpec(dimension=2, particle_spacing=dx, end_time=PERIOD, output_interval=PERIOD, gravity=0.0,
+    spec = CustomSpec(dimension=2, particle_spacing=dx, end_time=END, output_interval=END, gravity=0.0,
                       materials={"plate": plate},
                       bodies=[BoxBody(material="plate", lower=(-4 * dx, -H / 2), upper=(0.0, H / 2), held=True),
                               BoxBody(material="plate", lower=(0.0, -H / 2), upper=(L, H / 2))])
@@ -57,8 +61,8 @@ def _period(dx: float) -> tuple[float, float]:
     sim = Simulation(state)
     sim.initialise()
     times, tip_speed = [], []
-    for k in range(1, 161):
-        sim.advance_to(PERIOD * k / 160)
+    for k in range(1, SAMPLES + 1):
+        sim.advance_to(END * k / SAMPLES)
         p0 = sim.field("initial_position")
         tip = np.argmin((p0[:, 0] - p0[:, 0].max()) ** 2 + p0[:, 2] ** 2)
         times.append(sim.time)
@@ -73,7 +77,7 @@ def _period(dx: float) -> tuple[float, float]:
 
 @pytest.fixture(scope="module")
 def periods():
-    return {dx: _period(dx) for dx in (H / 10, H / 16)}
+    return {dx: _period(dx) for dx in (H / 8, H / 12)}
 
 
 def test_clamp_holds(periods):
@@ -81,9 +85,9 @@ def test_clamp_holds(periods):
 
 
 def test_period_converges_to_thin_plate_theory(periods):
-    (coarse, _), (fine, _) = periods[H / 10], periods[H / 16]
+    (coarse, _), (fine, _) = periods[H / 8], periods[H / 12]
     err_coarse, err_fine = coarse / PERIOD - 1.0, fine / PERIOD - 1.0
     assert abs(err_fine) < 0.8 * abs(err_coarse), (coarse, fine, PERIOD)
-    dx1, dx2 = H / 10, H / 16
+    dx1, dx2 = H / 8, H / 12
     extrapolated = (fine * dx1 - coarse * dx2) / (dx1 - dx2)  # first order: T(dx) = T0 + C dx
     assert extrapolated == pytest.approx(PERIOD, rel=0.05), (coarse, fine, extrapolated, PERIOD)

@@ -199,7 +199,7 @@ def tensile_runs(tmp_path_factory):
                for p, sat in saturated.items()}}
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_runs):
     """Paper 000 §4.4 (saturated entrance wider than dry) through its §4.2 explanation (pore pressure lowers the
     effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE stress
@@ -220,7 +220,7 @@ def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_
     assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
 
 
-@pytest.mark.slow
+@pytest.mark.long
 def test_bcc_excavates_more_than_checkered_under_the_effective_stress_criterion(tensile_runs):
     """Paper 000 §4.2: more pore water (bcc) excavates more than checkered (paper: 0.698 % vs 0.479 %), same
     runs as above. Checkered fills half of each cell's pore space, so its degree of saturation is ~0.5 and
