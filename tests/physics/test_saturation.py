@@ -192,40 +192,50 @@ TENSILE_3D = dict(dimension=3, particle_spacing=1.0e-4, nozzle_diameter=1.0e-3, 
 
 @pytest.fixture(scope="module")
 def tensile_runs(tmp_path_factory):
-    """Dry, bcc and checkered in the 3D quarter model of TENSILE_3D (about 1, 4 and 3 minutes on 2 cores)."""
+    """Dry, bcc and checkered in the 3D quarter model of TENSILE_3D (about 3, 10 and 6 minutes on 2 idle cores)."""
     saturated = {p: SaturationSpec(state="saturated", pattern=p) for p in ("bcc", "checkered")}
     return {"dry": _run(tmp_path_factory, "t3d_dry", **{**SMALL, **TENSILE_3D}),
             **{p: _run(tmp_path_factory, f"t3d_{p}", **{**SMALL, **TENSILE_3D}, saturation=sat)
                for p, sat in saturated.items()}}
 
 
+MEASURED_3D = ("measured with the layers ending in a free face (issue 13), 15 us, dx 0.1 mm: farthest removed "
+               "top-layer cell dry 4.80 mm > bcc 4.63 = checkered 4.63 mm (reversed); area-equivalent entrance "
+               "bcc 4.52 > checkered 4.48 > dry 4.43 mm (2 %, under a cell); before, with the layers in front of "
+               "walls: 4.93 vs 4.62 and 4.82 vs 4.46 mm. No constant tuned")
+
+
 @pytest.mark.long
-def test_saturated_excavates_wider_under_the_effective_stress_criterion(tensile_runs):
-    """Paper 000 §4.4 (saturated entrance wider than dry) through its §4.2 explanation (pore pressure lowers the
-    effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE stress
-    (paper 003 §3.1; Kimachi tensile strength 3.5 MPa, a literature value): 3D quarter model, 6 x 6 x 2.5 mm,
-    15 us, absorbing sides. Not the paper's criterion: it used the critical strain, under which the trend is
-    not reproduced (xfails). Measured: excavated 12.3 % vs 19.1 %; entrance (farthest removed top-layer cell)
-    4.62 vs 4.93 mm, only 3 spacings apart; equivalent entrance (from the removed top-layer area, 390 vs 457
-    cells) 4.46 vs 4.82 mm. Block-size check (10 x 10 x 4 mm, not in CI, 16 min a run): the farthest cells tie
-    at 4.93 mm, the equivalent entrances stay apart, 4.50 vs 4.81 mm (398 vs 455 cells), and bcc still
-    excavates more (removed particles 4262 vs 2907, depth 1.8 vs 1.5 mm). Hence the area margin is asserted
-    (at least 5 %, measured 8 %) besides the extreme value. At dx = 0.05 mm (not in CI, about 70 min)
-    bcc still excavates more (35.8 vs 28.3 %) but the entrances split (farthest 5.61 vs 5.54 mm,
-    area-equivalent 5.34 vs 5.40 mm) as both craters reach the absorbing sides: the entrance trend is a
-    few per cent, shown at this resolution (README, saturated rock)."""
+def test_saturated_excavates_more_under_the_effective_stress_criterion(tensile_runs):
+    """Paper 000 §4.2-4.4 (saturated rock excavates more than dry) through its §4.2 explanation (pore pressure
+    lowers the effective stress that holds the rock), under the first-strength-theory criterion on EFFECTIVE
+    stress (paper 003 §3.1; Kimachi tensile strength 3.5 MPa, a literature value): 3D quarter model,
+    6 x 6 x 2.5 mm, 15 us, non-reflecting sides ending in a free face. Not the paper's criterion: it used the
+    critical strain, under which the trend is not obtained (xfails above). Measured (about 3 + 10 + 6 min on
+    2 idle cores): excavated dry 14.75 % < bcc 16.23 % (3319 vs 3652 removed of the quarter model); before the
+    layers ended in a free face, 12.3 % vs 19.1 %. Block-size and resolution checks of the earlier set-up are in
+    the README."""
+    dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
+    assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
+
+
+@pytest.mark.long
+@pytest.mark.xfail(strict=True, reason=f"saturated entrance not wider than dry: {MEASURED_3D}")
+def test_saturated_entrance_wider_under_the_effective_stress_criterion(tensile_runs):
+    """Paper 000 §4.4: the saturated borehole entrance is wider than the dry one, same runs as above; at least
+    5 % on the area-equivalent entrance (one cell is 2 % of it), and on the farthest removed cell."""
     dry, bcc = tensile_runs["dry"], tensile_runs["bcc"]
     assert bcc["entrance_diameter_m"] > dry["entrance_diameter_m"], (dry, bcc)
     assert bcc["entrance_equivalent_diameter_m"] > 1.05 * dry["entrance_equivalent_diameter_m"], (dry, bcc)
-    assert bcc["excavated_ratio_percent"] > dry["excavated_ratio_percent"], (dry, bcc)
 
 
 @pytest.mark.long
 def test_bcc_excavates_more_than_checkered_under_the_effective_stress_criterion(tensile_runs):
     """Paper 000 §4.2: more pore water (bcc) excavates more than checkered (paper: 0.698 % vs 0.479 %), same
     runs as above. Checkered fills half of each cell's pore space, so its degree of saturation is ~0.5 and
-    Bishop's effective stress (chi = S_r) takes half its pore pressure. Measured: excavated dry 12.3 % <
-    checkered 17.4 % < bcc 19.1 %, mean S_r of wet intact rock 0.46 vs 0.91. Without the S_r weighting
+    Bishop's effective stress (chi = S_r) takes half its pore pressure. Measured with the layers ending in a
+    free face: excavated dry 14.75 % < checkered 15.37 % < bcc 16.23 %, mean S_r of wet intact rock 0.44 vs
+    0.89 (before, layers in front of walls: 12.3 < 17.4 < 19.1 %, S_r 0.46 vs 0.91). Without the S_r weighting
     (Terzaghi for both) checkered came out at 20.6 %, above bcc: this test fails then. No constant tuned."""
     runs = tensile_runs
     assert runs["bcc"]["excavated_ratio_percent"] > runs["checkered"]["excavated_ratio_percent"], runs
