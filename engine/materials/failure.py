@@ -1,7 +1,16 @@
 """Failure of solids: each criterion one pointwise function, and the one place that says what a failed
 particle does (paper 000 §3.3; paper 003 §3.1).
 
-- CRITICAL_STRAIN: the accumulated equivalent strain reaches the critical strain;
+- CRITICAL_STRAIN: the CURRENT equivalent (von Mises) strain reaches the critical strain. It is read off the
+  particle's state, its elastic deviatoric strain e = s / 2G: eps_eq = sqrt(2/3 e:e) = sigma_vM / (3 G)
+  (`equivalent_strain`). Chosen over a strain from the neighbours' initial positions because it needs no
+  reference neighbour list, is objective (the stress is), and is what the elastic law holds: a particle
+  whose stress has relaxed (a passing reverberation, debris that slid by) is back below the threshold.
+  In uniaxial stress it reaches UCS at eps_eq = UCS / (3 G) = 2 (1 + nu) UCS / (3 E);
+- ACCUMULATED_STRAIN: the running total of the strain-rate magnitude (field `strain`, integrated in
+  engine.integrate.scheme) reaches the threshold. It only grows, so reverberations and sliding debris
+  raise it without deformation: a numerical history, kept as its own criterion for the calibrated preset
+  (named critical_strain before issue 13);
 - TRAVEL_DISTANCE: the distance from the initial position reaches the critical travel distance;
 - MAX_PRINCIPAL: the largest principal EFFECTIVE stress (tension positive) reaches the tensile strength
   (first strength theory). Effective stress of Bishop (1959) with chi = S_r, tension positive:
@@ -24,14 +33,16 @@ import numpy as np
 
 from engine._jit import inline
 from engine.materials.tensor import full_tensor, symmetric_eigen
+from engine.materials.table import FAILURE, FAILURE_THRESHOLD, SHEAR
 from engine.particles.fields import FAILED, POS, POS0, PPORE, PRES, SATDEG, SDEV, SEFF, STRAIN, TFAIL
 
 NONE = 0
 CRITICAL_STRAIN = 1
 TRAVEL_DISTANCE = 2
 MAX_PRINCIPAL = 3
-CRITERIA = {"none": NONE, "critical_strain": CRITICAL_STRAIN, "travel_distance": TRAVEL_DISTANCE,
-            "max_principal_stress": MAX_PRINCIPAL}
+ACCUMULATED_STRAIN = 4
+CRITERIA = {"none": NONE, "critical_strain": CRITICAL_STRAIN, "accumulated_strain": ACCUMULATED_STRAIN,
+            "travel_distance": TRAVEL_DISTANCE, "max_principal_stress": MAX_PRINCIPAL}
 
 
 @inline
@@ -57,9 +68,20 @@ def travel(real, i):
 
 
 @inline
-def reached(criterion, threshold, real, i):
-    """Whether particle i meets its material's criterion (`value >= threshold`)."""
+def equivalent_strain(real, i, shear_modulus):
+    """Current von Mises equivalent strain of particle i, sigma_vM / (3 G) = sqrt(s:s / 6) / G [-]."""
+    s = real[SDEV:SDEV + 6, i]
+    contracted = s[0] ** 2 + s[1] ** 2 + s[2] ** 2 + 2.0 * (s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
+    return math.sqrt(contracted / 6.0) / shear_modulus
+
+
+@inline
+def reached(row, real, i):
+    """Whether particle i meets its material's (table row's) criterion (`value >= threshold`)."""
+    criterion, threshold = int(row[FAILURE]), row[FAILURE_THRESHOLD]
     if criterion == CRITICAL_STRAIN:
+        return equivalent_strain(real, i, row[SHEAR]) >= threshold
+    if criterion == ACCUMULATED_STRAIN:
         return real[STRAIN, i] >= threshold
     if criterion == TRAVEL_DISTANCE:
         return travel(real, i) >= threshold

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from engine._jit import parallel_kernel, prange
 from engine.materials import dispatch, failure
-from engine.materials.table import FAILURE, FAILURE_THRESHOLD, IS_SOLID
+from engine.materials.table import IS_SOLID
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, SEFF
 
 
@@ -23,7 +23,7 @@ def update_material_state_pointwise(real, ints, n, table, time, dt):
         if failure.is_failed(ints, i):
             continue
         real[SEFF, i] = failure.effective_principal_stress(real, i)
-        if failure.reached(int(row[FAILURE]), row[FAILURE_THRESHOLD], real, i):
+        if failure.reached(row, real, i):
             failure.fail(real, ints, i, time)
             newly += 1
     return newly

@@ -59,6 +59,9 @@ class MieGruneisenWater(WaterBase):
                                      "(Table 2: 1.397).")
 
 
+MAX_ELASTIC_STRAIN = 0.05  # current equivalent strain sigma_vM / 3G = 0.05 means sigma_vM = 0.15 E (nu 0.25) [-]
+
+
 class FailureSpec(Frozen):
     """Failure criterion of a rock material (paper 000 §3.3; paper 003 §3.1), checked after every step.
 
@@ -66,10 +69,13 @@ class FailureSpec(Frozen):
     clipped at 0) and is flagged; failure is irreversible.
     """
 
-    criterion: Literal["none", "critical_strain", "travel_distance", "max_principal_stress"] = Field(
-        "none", description="'critical_strain': accumulated equivalent strain >= threshold [-]; "
+    criterion: Literal["none", "critical_strain", "accumulated_strain", "travel_distance",
+                       "max_principal_stress"] = Field(
+        "none", description="'critical_strain': current equivalent strain sigma_vM / (3 G) >= threshold [-] "
+        "(rock: about 2 (1 + nu) UCS / (3 E), 0.001-0.01); 'accumulated_strain': running total of the "
+        "equivalent strain rate >= threshold [-] (a numerical history, the calibrated Kimachi preset); "
         "'travel_distance': distance from the initial position >= threshold [m]; 'max_principal_stress': "
-        "largest principal total stress (tension positive) >= threshold = tensile strength [Pa]; 'none'.")
+        "largest principal effective stress (tension positive) >= threshold = tensile strength [Pa]; 'none'.")
     threshold: float = Field(0.0, ge=0, description="Critical strain [-], critical travel distance [m] or "
                              "tensile strength [Pa], by criterion; must be > 0 unless criterion is 'none'.")
 
@@ -77,8 +83,12 @@ class FailureSpec(Frozen):
     def _check(self) -> "FailureSpec":
         if self.criterion != "none" and self.threshold <= 0.0:
             raise ValueError(f"threshold: must be > 0 for criterion {self.criterion!r}")
-        if self.criterion == "critical_strain" and self.threshold >= 1.0:
-            raise ValueError("threshold: a critical strain >= 1 (100 %) is not a rock failure strain")
+        if self.criterion == "accumulated_strain" and self.threshold >= 1.0:
+            raise ValueError("threshold: an accumulated strain >= 1 (100 %) is not a rock failure strain")
+        if self.criterion == "critical_strain" and self.threshold >= MAX_ELASTIC_STRAIN:
+            raise ValueError(f"threshold: a current elastic strain >= {MAX_ELASTIC_STRAIN} would need a von Mises "
+                             "stress over 0.15 E, beyond any rock's strength (rock fails near 2 (1 + nu) UCS / (3 E), "
+                             "0.001-0.01); the running total of earlier versions is criterion 'accumulated_strain'")
         return self
 
 

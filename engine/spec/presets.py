@@ -30,20 +30,21 @@ PRESETS: dict[str, dict[str, Any]] = {
     },
     "kimachi_sandstone": {
         "material": ElasticMaterial(density=2000.0, young_modulus=7.7e9, poisson_ratio=0.2, av_alpha=2.5,
-                                    av_beta=2.5, failure=FailureSpec(criterion="critical_strain",
+                                    av_beta=2.5, failure=FailureSpec(criterion="accumulated_strain",
                                                                      threshold=0.06)),
         "description": "Kimachi sandstone, dry, linear elastic (paper 000 Table 1). K = 4.28 GPa, "
                        "G = 3.21 GPa, P-wave speed 2068 m/s. FLAG: paper 000 gives no strengths. The "
-                       "default critical strain 0.06 is a NUMERICAL CALIBRATION of the accumulated (path "
-                       "length) von Mises strain at dx = 0.1 mm: UCS/E = 30 MPa / 7.7 GPa = 0.004 (literature "
-                       "UCS 25-40 MPa) fails the whole block under the reverberating impact waves. The "
+                       "default failure, accumulated_strain 0.06, is a NUMERICAL CALIBRATION of the accumulated "
+                       "(path length) von Mises strain at dx = 0.1 mm: UCS/E = 30 MPa / 7.7 GPa = 0.004 (literature "
+                       "UCS 25-40 MPa) fails the whole block under the reverberating impact waves. From rock data "
+                       "instead: critical_strain (the current strain sigma_vM / 3G) at UCS / 3G = 0.0031. The "
                        "tensile strength to use with max_principal_stress is ~3.5 MPa (3-4 MPa, literature "
                        "value to verify).",
         "sources": {"density": "paper 000 Table 1", "young_modulus": "paper 000 Table 1",
                     "poisson_ratio": "paper 000 Table 1", "av_alpha": "paper 000 §2.4",
                     "av_beta": "paper 000 §2.4",
                     "artificial_stress": "Gray, Monaghan & Swift 2001 (epsilon = 0.3)",
-                    "failure": "CALIBRATED here (not a material value): critical accumulated strain 0.06 "
+                    "failure": "CALIBRATED here (not a material value): accumulated strain 0.06 "
                                "localises failure under the jet at dx = 0.1 mm; literature (flag L in "
                                "shared/data/material_parameters.csv): UCS ~30 MPa, tensile ~3.5 MPa"},
         "tensile_strength_pa": 3.5e6,

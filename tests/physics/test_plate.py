@@ -8,10 +8,8 @@ omega^2 = E H^2 k^4 / (12 rho (1 - nu^2)), kL = 1.875 (as in Gray et al.), perio
 period is read from the zero crossings of the tip speed (T/4 and 3T/4). SPH under-resolves the bending stiffness near the free faces (kernel truncation over
 2.6 dx of a 10 dx plate) and smears the clamp, so the period converges from above as dx shrinks.
 Measured: dx = H/8: +23.9 %, dx = H/12: +16.6 %; first-order extrapolation to dx = 0: +2.0 % (before, at
-H/10 and H/16: +19.6 %, +13.4 %, +3.2 %; the coarser pair costs 2.5x less CI time, and the run stops at 0.8 T,
-past the 3T/4 crossing). Tolerances: the error must shrink by at least 20 % under the 1.5x refinement
-(convergence), and the
-extrapolated period must be within 5 % of theory (Timoshenko shear and rotary inertia alone lower the
+H/10 and H/16: +19.6 %, +13.4 %, +3.2 %; the coarser pair costs 2x less CI time). Tolerances: the error
+must shrink by at least 20 % under the 1.5x refinement (convergence), and the extrapolated period must be within 5 % of theory (Timoshenko shear and rotary inertia alone lower the
 frequency ~1-2 % at L/H = 10).
 """
 from __future__ import annotations
@@ -33,8 +31,8 @@ KL = 1.875104
 K = KL / L
 OMEGA = math.sqrt(E * H ** 2 * K ** 4 / (12.0 * RHO * (1.0 - NU ** 2)))
 PERIOD = 2.0 * math.pi / OMEGA
-END = 0.8 * PERIOD  # past the 3T/4 zero crossing the period is read from [s]
-SAMPLES = 128  # tip-speed samples up to END (160 per period) [-]
+END = PERIOD  # one theoretical period: past the 3T/4 crossing of a period up to 30 % longer [s]
+SAMPLES = 160  # tip-speed samples up to END [-]
 V_TIP = 0.001 * math.sqrt(E / (3.0 * (1.0 - 2.0 * NU)) / RHO)  # [m/s]
 
 

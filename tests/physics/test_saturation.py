@@ -153,7 +153,7 @@ def test_degree_of_saturation_bishop():
 
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
-    """Dry, bcc and checkered under the same 244.9 m/s jet (critical strain 0.06, repulsion on)."""
+    """Dry, bcc and checkered under the same 244.9 m/s jet (accumulated strain 0.06, repulsion on)."""
     return {"dry": _run(tmp_path_factory, "dry"),
             "bcc": _run(tmp_path_factory, "bcc", saturation=SaturationSpec(state="saturated", pattern="bcc")),
             "checkered": _run(tmp_path_factory, "chk",
@@ -168,7 +168,7 @@ def test_saturation_metrics(runs):
     assert "mean_pore_pressure_pa" in sat and np.isfinite(sat["mean_pore_pressure_pa"])
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced (measured, 15 us, dx 0.1 mm, critical strain 0.06, pore "
+@pytest.mark.xfail(strict=True, reason="not reproduced (measured, 15 us, dx 0.1 mm, accumulated strain 0.06, pore "
                    "water at 0 Pa gauge): excavated ratio dry 8.33 % > checkered 7.17 % > bcc 5.50 % (50/43/33 "
                    "removed): undrained pore water stiffens and loads the rock, and the strain criterion sees "
                    "no effective stress; no constant tuned")

@@ -29,7 +29,7 @@ def _run(tmp_path_factory, name: str, **fields) -> dict:
 
 @pytest.fixture(scope="module")
 def base(tmp_path_factory):
-    """Default: 30 MPa (244.9 m/s), the preset's critical strain 0.06 (calibrated), repulsion on."""
+    """Default: 30 MPa (244.9 m/s), the preset's accumulated strain 0.06 (calibrated), repulsion on."""
     return _run(tmp_path_factory, "base")
 
 
@@ -53,7 +53,7 @@ def test_outputs_are_complete(base, tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
-                   "0.31 (critical strain 0.06) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
+                   "0.31 (accumulated strain 0.06) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
                    "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
                    "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
                    "(600 of 1200 rock particles, the crater reaches the bottom: wall_steepness 1.0), "

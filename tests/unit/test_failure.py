@@ -1,10 +1,12 @@
-"""The three failure criteria (paper 000 §3.3; paper 003 §3.1) on hand-made particle states.
+"""The failure criteria (paper 000 §3.3; paper 003 §3.1) on hand-made particle states.
 
 Each case sets one particle just below and one just above the threshold (exact comparisons: the
 criteria are `value >= threshold`), then checks the flag, the failure time, the dropped deviatoric
 stress and that a failed particle stays failed.
 """
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pytest
@@ -47,17 +49,54 @@ def test_material_row_carries_the_criterion():
     assert table[0, FAILURE_THRESHOLD] == 2.0e-4
 
 
-def test_critical_strain():
+G_KIMACHI = 7.7e9 / (2.0 * 1.2)  # shear modulus of the preset, E / (2 (1 + nu)) [Pa]
+
+
+def test_critical_strain_reads_the_current_strain_from_the_stress():
+    """eps_eq = sigma_vM / (3 G) (von Mises equivalent of e = s / 2G). Uniaxial stress sigma = 30 MPa (Kimachi's
+    UCS): s = sigma (2/3, -1/3, -1/3), sigma_vM = sigma, so eps_eq = 30e6 / (3 x 3.208e9) = 3.117e-3; a pure
+    shear s_xz = tau has sigma_vM = sqrt(3) tau. Thresholds 0.1 % either side (exact comparisons)."""
+    real, ints = _particles(3)
+    sigma, tau = 30.0e6, 10.0e6
+    sdev = np.zeros((3, 6))
+    sdev[0, :3] = sdev[1, :3] = sigma * np.array([2.0, -1.0, -1.0]) / 3.0
+    sdev[2, 4] = tau
+    set_field(real, ints, "deviatoric_stress", sdev)
+    set_field(real, ints, "strain", np.array([0.0, 0.0, 10.0]))  # the running total plays no part
+    uniaxial = sigma / (3.0 * G_KIMACHI)
+    shear = math.sqrt(3.0) * tau / (3.0 * G_KIMACHI)
+    assert _update(real, ints, 3, _table("critical_strain", uniaxial * 1.001), 0.0) == 0
+    assert _update(real, ints, 3, _table("critical_strain", uniaxial * 0.999), 0.0) == 2
+    assert list(_failed(real, ints, 3)) == [1, 1, 0]
+    real, ints = _particles(1)
+    sdev = np.zeros((1, 6))
+    sdev[0, 4] = tau
+    set_field(real, ints, "deviatoric_stress", sdev)
+    assert _update(real, ints, 1, _table("critical_strain", shear * 1.001), 0.0) == 0
+    assert _update(real, ints, 1, _table("critical_strain", shear * 0.999), 0.0) == 1
+
+
+def test_relaxed_particle_does_not_fail_by_critical_strain():
+    """Issue 13: an intact particle under sliding debris builds a large running total while its stress
+    relaxes; the current-strain criterion reads the stress (zero here), the accumulated one the history."""
+    real, ints = _particles()
+    set_field(real, ints, "deviatoric_stress", np.zeros((2, 6)))
+    set_field(real, ints, "strain", np.array([0.5, 0.5]))
+    assert _update(real, ints, 2, _table("critical_strain", 0.003), 0.0) == 0
+    assert _update(real, ints, 2, _table("accumulated_strain", 0.06), 0.0) == 2
+
+
+def test_accumulated_strain():
     real, ints = _particles()
     set_field(real, ints, "strain", np.array([0.0039, 0.0041]))
-    assert _update(real, ints, 2, _table("critical_strain", 0.004), 1.5e-6) == 1
+    assert _update(real, ints, 2, _table("accumulated_strain", 0.004), 1.5e-6) == 1
     assert list(_failed(real, ints)) == [0, 1]
     assert field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
     assert field_view(real, ints, "failure_time", 2)[0] == -1.0
     assert np.all(field_view(real, ints, "deviatoric_stress", 2)[1] == 0.0)
     assert np.all(field_view(real, ints, "deviatoric_stress", 2)[0] == 1.0e6)
     set_field(real, ints, "strain", np.array([0.0, 0.0]))  # irreversible: no healing, time kept
-    assert _update(real, ints, 2, _table("critical_strain", 0.004), 9.0) == 0
+    assert _update(real, ints, 2, _table("accumulated_strain", 0.004), 9.0) == 0
     assert list(_failed(real, ints)) == [0, 1] and field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
 
 
@@ -104,3 +143,6 @@ def test_failure_spec_validation():
         FailureSpec(criterion="critical_strain", threshold=0.0)
     with pytest.raises(ValidationError):
         FailureSpec(criterion="shear", threshold=1.0)
+    with pytest.raises(ValidationError, match="accumulated_strain"):  # a pre-issue-13 running-total threshold
+        FailureSpec(criterion="critical_strain", threshold=0.06)
+    assert FailureSpec(criterion="accumulated_strain", threshold=0.06).threshold == 0.06

@@ -44,9 +44,9 @@ def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(pa
     group.locator("input.group-toggle").check()
     criterion = form.locator("[data-path='failure.criterion']")
     threshold = form.locator("[data-path='failure.threshold']")
-    assert (criterion.input_value(), threshold.input_value()) == ("critical_strain", "0.06")  # the preset's
+    assert (criterion.input_value(), threshold.input_value()) == ("accumulated_strain", "0.06")  # the preset's
     assert form.locator("select[data-unit-for='failure.threshold']").count() == 0  # a strain has no unit
-    assert form_spec(page)["failure"] == {"criterion": "critical_strain", "threshold": 0.06}
+    assert form_spec(page)["failure"] == {"criterion": "accumulated_strain", "threshold": 0.06}
     # the threshold's unit follows the criterion; a value of another quantity is cleared, not converted
     criterion.select_option("max_principal_stress")
     assert unit_of(form, "failure.threshold") == "Pa"
