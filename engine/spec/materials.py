@@ -59,7 +59,7 @@ class MieGruneisenWater(WaterBase):
                                      "(Table 2: 1.397).")
 
 
-MAX_ELASTIC_STRAIN = 0.05  # current equivalent strain sigma_vM / 3G = 0.05 means sigma_vM = 0.15 E (nu 0.25) [-]
+MAX_ELASTIC_STRAIN = 0.05  # current equivalent strain sigma_vM / 3G = 0.05 means sigma_vM = 0.06 E (nu 0.25) [-]
 
 
 class FailureSpec(Frozen):
@@ -87,7 +87,7 @@ class FailureSpec(Frozen):
             raise ValueError("threshold: an accumulated strain >= 1 (100 %) is not a rock failure strain")
         if self.criterion == "critical_strain" and self.threshold >= MAX_ELASTIC_STRAIN:
             raise ValueError(f"threshold: a current elastic strain >= {MAX_ELASTIC_STRAIN} would need a von Mises "
-                             "stress over 0.15 E, beyond any rock's strength (rock fails near 2 (1 + nu) UCS / (3 E), "
+                             "stress over 0.06 E (nu = 0.25), beyond any rock's strength (rock fails near 2 (1 + nu) UCS / (3 E), "
                              "0.001-0.01); the running total of earlier versions is criterion 'accumulated_strain'")
         return self
 

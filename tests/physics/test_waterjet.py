@@ -42,14 +42,14 @@ def test_outputs_are_complete(base, tmp_path_factory):
     assert base["failed_particles"] > 0
     # 2D: the removed top-layer width spans at most the axis to the farthest removed top cell (to rounding)
     assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)
-    # water-hammer order of magnitude: rho_w c_w v with c_w = 10 v (= 600 MPa) bounds the peak
-    assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.2 * 1000 * 2449 * 244.9
-    # the two impact series apart: the water's stagnation-point pressure reaches at least the stagnation
-    # pressure and stays under 1.5 x the water hammer rho_w c_w v (c_w = 1480 m/s: 363 MPa; measured 416 MPa
-    # in the first 2 us); the rock under it is compressed (sigma_zz < 0; measured -336 MPa) by at most that
+    # water hammer of physical water (c_w = 1480 m/s): rho_w c_w v = 363 MPa. Each series reaches at least the
+    # stagnation pressure and stays under 1.5 x that: the mixed probe (measured 291 MPa), the water's
+    # stagnation-point pressure (401 MPa); the rock under it is compressed (sigma_zz < 0; measured -270 MPa)
+    hammer = 1000 * 1480 * 244.9
     water, szz = base["peak_impact_water_pressure_pa"], base["min_impact_rock_sigma_zz_pa"]
-    assert 0.5 * 1000 * 244.9 ** 2 < water < 1.5 * 1000 * 1480 * 244.9
-    assert -1.5 * 1000 * 1480 * 244.9 < szz < 0.0
+    assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.5 * hammer
+    assert 0.5 * 1000 * 244.9 ** 2 < water < 1.5 * hammer
+    assert -1.5 * hammer < szz < 0.0
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "

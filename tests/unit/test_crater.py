@@ -124,53 +124,6 @@ def test_empty_crater_has_no_shape():
     assert profile_shape(np.array([0.5, 1.5]), np.zeros(2), 1.0) == {"wall_steepness": None, "profile_exponent": None}
 
 
-R = 40.0  # crater radius and depth of the hand-made shapes [dx]
-SHAPES = {  # removed cells of a 2D half model (r, d: cell centre radius and depth below the surface, dx = 1)
-    "column": lambda r, d: (r < R / 2) & (d < R),
-    "hemisphere": lambda r, d: r * r + d * d < R * R,
-    "paraboloid": lambda r, d: d < R * (1 - (r / R) ** 2),
-    "cone": lambda r, d: d < R * (1 - r / R),
-}
-
-
-@pytest.mark.parametrize("name, steepness, exponent", [
-    ("column", 1.0, None), ("hemisphere", np.sqrt(3) / 2, None), ("paraboloid", np.sqrt(0.5), 2.0),
-    ("cone", 0.5, 1.0)])
-def test_shape_metrics_of_hand_made_craters(name, steepness, exponent):
-    """wall_steepness = width at half depth / entrance width: analytic sqrt(1 - 1/2^(1/m)) for z ~ r^m floors
-    (1 column, 0.87 hemisphere, 0.71 paraboloid, 0.5 cone) within the lattice's staircase, 1/R = 0.025
-    (measured 1.0, 0.875, 0.725, 0.513); the fitted exponent within 10 % (measured 1.92 paraboloid, 1.07 cone;
-    2.12 for the hemisphere, whose floor is paraboloidal near the axis; none for the flat-floored column)."""
-    pos0 = _lattice(60, 60)
-    g = crater_geometry(pos0, SHAPES[name](pos0[:, 0], -pos0[:, 2]), 1.0, 2)
-    shape = profile_shape(g["profile_radius_m"], g["profile_depth_m"], 1.0)
-    assert shape["wall_steepness"] == pytest.approx(steepness, abs=0.03)
-    if exponent is None:
-        assert name != "column" or shape["profile_exponent"] is None
-    else:
-        assert shape["profile_exponent"] == pytest.approx(exponent, rel=0.1)
-
-
-def test_shape_metrics_tell_a_v_pit_from_a_column():
-    """Depth/diameter ranks a narrow cone (depth 3 x its radius: 1.5) above a shallow column (0.25); the shape
-    metrics order them the other way: steepness 0.5 vs 1."""
-    pos0 = _lattice(60, 60)
-    r, d = pos0[:, 0], -pos0[:, 2]
-    v_pit = crater_geometry(pos0, d < 3 * 10 * (1 - r / 10), 1.0, 2)
-    column = crater_geometry(pos0, (r < 20) & (d < 10), 1.0, 2)
-    ratio = {k: g["depth_m"] / g["entrance_diameter_m"] for k, g in (("v", v_pit), ("column", column))}
-    assert ratio["v"] > 1 > ratio["column"]
-    v_shape = profile_shape(v_pit["profile_radius_m"], v_pit["profile_depth_m"], 1.0)
-    c_shape = profile_shape(column["profile_radius_m"], column["profile_depth_m"], 1.0)
-    assert v_shape["wall_steepness"] == pytest.approx(0.5, abs=0.1)
-    assert c_shape["wall_steepness"] == 1.0
-
-
-def test_empty_crater_has_no_shape():
-    shape = profile_shape(np.array([0.5, 1.5]), np.zeros(2), 1.0)
-    assert shape == {"wall_steepness": None, "profile_exponent": None}
-
-
 def test_equivalent_entrance_counts_area_not_the_farthest_cell():
     """3D quarter model, dx = 1: a removed disc r0 < 20 in the top layer has an equivalent diameter of 40 within
     the lattice's staircase (1 %); one stray removed cell at r0 = 30 moves the extreme-value entrance diameter
