@@ -32,8 +32,8 @@ import math
 import numpy as np
 
 from engine._jit import inline
-from engine.materials.tensor import full_tensor, symmetric_eigen
 from engine.materials.table import FAILURE, FAILURE_THRESHOLD, SHEAR
+from engine.materials.tensor import full_tensor, symmetric_eigen
 from engine.particles.fields import FAILED, POS, POS0, PPORE, PRES, SATDEG, SDEV, SEFF, STRAIN, TFAIL
 
 NONE = 0
