@@ -1,27 +1,54 @@
 """The one place Numba options live: cache folder keyed on the engine's source, parallel, fastmath.
 
 Numba's on-disk cache is invalidated only when the defining file changes, not when a constant it reads
-from another module does, so the cache folder is keyed on a hash of every engine source file.
+from another module does, so the cache folder is keyed on a hash of the compiled sources: every file with a
+jitted function and every engine module those import (transitively), whose constants Numba freezes. Host-side
+modules (analysis read-outs, the simulation driver, scenarios, specs, I/O) are left out, so editing them does
+not recompile the engine.
 """
 from __future__ import annotations
 
 import hashlib
 import os
+import re
 from pathlib import Path
 
 _ENGINE_DIR = Path(__file__).parent
 
 
-# Folders (and files) whose source is compiled or read by compiled code.
-_COMPILED = ("_jit.py", "errors.py", "particles", "materials", "sph", "boundaries", "integrate", "analysis")
+_DECORATED = re.compile(r"^@(parallel_kernel|pair_kernel|inline|serial)\b", re.MULTILINE)
+_IMPORT = re.compile(r"^\s*from engine((?:\.\w+)*) import \(?([\w, ]*)", re.MULTILINE)
+
+
+def _module_file(parts: list[str]) -> Path | None:
+    path = _ENGINE_DIR.joinpath(*parts)
+    for candidate in (path.with_suffix(".py"), path / "__init__.py"):
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def compiled_sources() -> list[Path]:
+    """The files whose change must recompile: those with jitted functions, and the engine modules they import."""
+    todo = [p for p in _ENGINE_DIR.rglob("*.py") if _DECORATED.search(p.read_text())]
+    seen: set[Path] = set()
+    while todo:
+        path = todo.pop()
+        if path in seen:
+            continue
+        seen.add(path)
+        for module, names in _IMPORT.findall(path.read_text()):
+            parts = [p for p in module.split(".") if p]
+            found = [_module_file(parts)] + [_module_file([*parts, n.strip()]) for n in names.split(",") if n.strip()]
+            todo.extend(f for f in found if f is not None and f not in seen)
+    return sorted(seen)
 
 
 def _source_hash() -> str:
     digest = hashlib.sha1()
-    for name in _COMPILED:
-        root = _ENGINE_DIR / name
-        for path in sorted(root.rglob("*.py")) if root.is_dir() else [root]:
-            digest.update(path.read_bytes())
+    for path in compiled_sources():
+        digest.update(str(path.relative_to(_ENGINE_DIR)).encode())
+        digest.update(path.read_bytes())
     return digest.hexdigest()[:12]
 
 

@@ -24,7 +24,6 @@ from jobs.models import JobState
 from jobs.queue import JobQueue
 from jobs.store import JobStore
 
-SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval (engine.integrate.simulation, checked by a test)
 DIAGNOSTIC_COLUMNS = 8  # time-series columns before the probes' (4 per probe)
 RAM_PER_PARTICLE = 1300  # [bytes] peak RSS per particle, from `jetsph bench` (1230 MB at 1 M particles)
 SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8 + sum(f.components * np.dtype(f.dtype).itemsize for f in FIELDS if f.output)
@@ -99,7 +98,7 @@ def estimate(spec: ScenarioBase, *, throughput: float, measured: bool) -> SpecEs
     """The resources `spec` needs; ValueError or ArithmeticError when its sizes cannot be estimated."""
     particles = estimate_particle_count(spec)
     outputs = math.ceil(spec.end_time / spec.output_interval * (1 - 1e-12)) + 1
-    samples = math.ceil(spec.end_time / spec.output_interval * SAMPLES_PER_OUTPUT * (1 - 1e-12)) + 8
+    samples = math.ceil(spec.end_time / spec.resolved_sample_interval * (1 - 1e-12)) + 8
     c_max, v_ref = signal_speeds(spec)
     dt = spec.numerics.cfl * spec.numerics.smoothing_ratio * spec.particle_spacing / (c_max + v_ref)
     steps = math.ceil(spec.end_time / dt)

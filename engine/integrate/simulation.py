@@ -17,7 +17,6 @@ from engine.particles.particle_set import checkpoint_fields, field_view, set_fie
 from engine.scenarios.state import InitialState
 from engine.sph.pairs import pair_class_matrix
 
-SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval
 CHUNK_WALL_S = 0.3  # target wall time of one compiled chunk (sets how often progress and cancel are seen)
 
 
@@ -31,7 +30,7 @@ class Simulation:
         self.counters = np.zeros(5, dtype=np.int64)
         self.counters[loop.COUNT] = state.n
         spec = state.spec
-        self.sample_interval = spec.output_interval / SAMPLES_PER_OUTPUT
+        self.sample_interval = spec.resolved_sample_interval
         n_rows = int(np.ceil(spec.end_time / self.sample_interval)) + 8
         self.diag = np.full((n_rows, 8 + N_PROBE_QUANTITIES * len(state.probe_names)), np.nan)
         self.rows_taken = 0

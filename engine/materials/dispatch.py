@@ -1,7 +1,8 @@
 """The only switch on the material model id: every law's pointwise functions are reached through here.
 
 Adding a law: its module (MODEL id, SPEC class, `parameters`, `state`), one entry in LAWS and one branch in
-`pressure_and_sound_speed` (and in `return_map` for a law with plastic flow or damage).
+`pressure_and_sound_speed` (and in `density_at_pressure` where the law has a closed-form inverse, in
+`return_map` for a law with plastic flow or damage).
 """
 from __future__ import annotations
 
@@ -31,9 +32,20 @@ def pressure_and_sound_speed(rho, energy, row):
 
 @inline
 def density_at_pressure(p, energy, row):
-    """The density [kg/m^3] at which the law gives pressure p [Pa]: Newton on dP/drho = c^2 from rho0, each
-    step at most 10 % of rho so a stiffening law is not overshot past its physical branch (exact in one
-    step for Hooke; a few steps for Tait and Mie–Gruneisen below 1 GPa)."""
+    """The density [kg/m^3] at which the law gives pressure p [Pa] (walls, initial states): the law's
+    closed-form inverse where it has one, else Newton (`_newton_density`)."""
+    model = row[MODEL]
+    if model == tait.MODEL:
+        return tait.density(p, row)
+    if model == elastic.MODEL:
+        return elastic.density(p, row)
+    return _newton_density(p, energy, row)
+
+
+@inline
+def _newton_density(p, energy, row):
+    """Newton on dP/drho = c^2 from rho0, each step at most 10 % of rho so a stiffening law is not overshot
+    past its physical branch (a few steps for Mie–Gruneisen water below 1 GPa)."""
     rho = row[RHO0]
     for _ in range(100):
         q, c = pressure_and_sound_speed(rho, energy, row)

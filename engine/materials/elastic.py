@@ -42,6 +42,12 @@ def state(rho, row):
 
 
 @inline
+def density(p, row):
+    """The inverse: rho = rho0 (1 + P/K) [kg/m^3]."""
+    return row[RHO0] * (1.0 + p / row[BULK])
+
+
+@inline
 def jaumann_rate(s, grad_v, shear_modulus, out):
     """Deviatoric stress rate, paper 000 eq. 15 [Pa/s].
 

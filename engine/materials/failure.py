@@ -68,11 +68,17 @@ def travel(real, i):
 
 
 @inline
-def equivalent_strain(real, i, shear_modulus):
-    """Current von Mises equivalent strain of particle i, sigma_vM / (3 G) = sqrt(s:s / 6) / G [-]."""
+def von_mises_stress(real, i):
+    """von Mises stress sqrt(3/2 s:s) of particle i [Pa] (LS-DYNA's "effective stress")."""
     s = real[SDEV:SDEV + 6, i]
     contracted = s[0] ** 2 + s[1] ** 2 + s[2] ** 2 + 2.0 * (s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
-    return math.sqrt(contracted / 6.0) / shear_modulus
+    return math.sqrt(1.5 * contracted)
+
+
+@inline
+def equivalent_strain(real, i, shear_modulus):
+    """Current von Mises equivalent strain of particle i, sigma_vM / (3 G) = sqrt(s:s / 6) / G [-]."""
+    return von_mises_stress(real, i) / (3.0 * shear_modulus)
 
 
 @inline

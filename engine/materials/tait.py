@@ -25,3 +25,10 @@ def state(rho, row):
     b, gamma = row[STIFFNESS], row[GAMMA]
     p = b * ((rho / row[RHO0]) ** gamma - 1.0)
     return p, math.sqrt(max(gamma * (p + b) / rho, 0.0))
+
+
+@inline
+def density(p, row):
+    """The inverse: rho = rho0 (1 + P/B)^(1/gamma) [kg/m^3]; 0 (vacuum) below P = -B."""
+    ratio = 1.0 + p / row[STIFFNESS]
+    return row[RHO0] * ratio ** (1.0 / row[GAMMA]) if ratio > 0.0 else 0.0

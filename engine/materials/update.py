@@ -1,12 +1,13 @@
 """The constitutive update step of the time loop (after the rates, before the next dt): each solid's law
-returns its trial stress to its yield surface (dispatch.return_map), then the failure criteria are checked.
-One fused pass over the particles."""
+returns its trial stress to its yield surface (dispatch.return_map), the largest von Mises stress it has
+carried is kept (field peak_von_mises_stress), then the failure criteria are checked. One fused pass over
+the particles."""
 from __future__ import annotations
 
 from engine._jit import parallel_kernel, prange
 from engine.materials import dispatch, failure
 from engine.materials.table import IS_SOLID
-from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, SEFF
+from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, PEAK_VM, SEFF
 
 
 @parallel_kernel
@@ -20,6 +21,7 @@ def update_material_state_pointwise(real, ints, n, table, time, dt):
         if row[IS_SOLID] == 0.0:
             continue
         dispatch.return_map(real, i, row, dt)
+        real[PEAK_VM, i] = max(real[PEAK_VM, i], failure.von_mises_stress(real, i))
         if failure.is_failed(ints, i):
             continue
         real[SEFF, i] = failure.effective_principal_stress(real, i)

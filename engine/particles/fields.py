@@ -52,6 +52,8 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("saturation_degree", 1, np.float64, "-", True),
     # largest principal EFFECTIVE stress sigma' = sigma + S_r p_pore I of a solid (tension positive)
     FieldDef("effective_principal_stress", 1, np.float64, "Pa", True),
+    # largest von Mises stress sqrt(3/2 s:s) a solid has carried so far (the stress-wave "influence" of paper 001)
+    FieldDef("peak_von_mises_stress", 1, np.float64, "Pa", True),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
     FieldDef("material_id", 1, np.int32, "-", True),
@@ -114,6 +116,7 @@ TFAIL = ROW["failure_time"]
 PPORE = ROW["pore_pressure"]
 SEFF = ROW["effective_principal_stress"]
 SATDEG = ROW["saturation_degree"]
+PEAK_VM = ROW["peak_von_mises_stress"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
 MAT = ROW["material_id"]

@@ -18,6 +18,9 @@ SCENARIOS: dict[str, dict[str, str]] = {
     "waterjet": {"build": "engine.scenarios.waterjet:build_waterjet",
                  "estimate": "engine.scenarios.estimate:estimate_waterjet",
                  "metrics": "engine.analysis.crater:waterjet_metrics"},
+    "pulsed_jet": {"build": "engine.scenarios.pulsed_jet:build_pulsed_jet",
+                   "estimate": "engine.scenarios.estimate:estimate_pulsed_jet",
+                   "metrics": "engine.analysis.waves:pulsed_jet_metrics"},
 }
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from engine.spec.models import BoxBody, CustomSpec, Tank, WaterjetSpec
+from engine.spec.pulsed_jet import PulsedJetSpec
 
 
 def _lattice_count(spec: CustomSpec, lower, upper) -> int:
@@ -49,3 +50,13 @@ def estimate_waterjet(spec: WaterjetSpec) -> int:
     stop = min(spec.jet_duration or spec.end_time, spec.end_time)
     layers = (spec.standoff + 4.0 * support) / dx + stop * spec.resolved_jet_velocity / dx + 2
     return int(solid + layers * per_layer)
+
+
+def estimate_pulsed_jet(spec: PulsedJetSpec) -> int:
+    """Upper bound of the particles of a pulsed-jet run: rock and walls, and the slugs' bounding cylinders."""
+    dx, dim, slug = spec.particle_spacing, spec.dimension, spec.slug
+    cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
+    rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
+    radius = 0.5 * slug.diameter
+    across = math.ceil(radius / dx) if dim == 2 else math.ceil(math.pi * radius ** 2 / 4 / dx ** 2) + 2 * math.ceil(radius / dx)
+    return int(cols * rows * (cols if dim == 3 else 1) + slug.count * (math.ceil(slug.length / dx) + 1) * across)

@@ -20,11 +20,12 @@ from engine.boundaries.inflow import nozzle
 from engine.materials.build import build_material_table
 from engine.materials.dispatch import density_at_pressure
 from engine.materials.table import POROSITY
-from engine.particles.fields import DYNAMIC, INFLOW, NO_SLIP, PORE_WATER, WALL
+from engine.particles.fields import DYNAMIC, INFLOW, PORE_WATER
 from engine.scenarios import geometry as geo
+from engine.scenarios.rock_block import absorbing_faces, rock_blocks
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
 from engine.spec.materials import FluidMaterial
-from engine.spec.models import AbsorbingLayer, WaterjetSpec
+from engine.spec.models import WaterjetSpec
 from engine.sph.kernels import SUPPORT
 
 BUFFER_SUPPORTS = 2  # nozzle buffer length in kernel supports (the released front sees a full support)
@@ -100,16 +101,6 @@ def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
-def _absorbing_layers(spec: WaterjetSpec, half: float, depth: float) -> list[AbsorbingLayer]:
-    """Non-reflecting layers of the rock at the far side(s) x (and y) = half width and the bottom z = -depth
-    (they release the walls behind them)."""
-    if spec.absorbing_thickness <= 0.0:
-        return []
-    faces = [("x", "upper", half), ("z", "lower", -depth)] + ([("y", "upper", half)] if spec.dimension == 3 else [])
-    return [AbsorbingLayer(axis=a, side=side, face=face, thickness=spec.absorbing_thickness, materials=["rock"])
-            for a, side, face in faces]
-
-
 def build_waterjet(spec: WaterjetSpec) -> InitialState:
     """Particle set of a waterjet spec."""
     dx, dim = spec.particle_spacing, spec.dimension
@@ -119,13 +110,9 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     rock = spec.rock_material()
     materials = build_material_table({"water": water, "rock": rock}, v)
     w_id, r_id = materials.id_of("water"), materials.id_of("rock")
-    half, depth, layers = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth, spec.wall_layers
-    rock_pts = geo.lattice_box((0.0, 0.0, -depth), (half, half, 0.0), dx, dim)
-    pad = layers * dx
-    outer = geo.lattice_box((0.0, 0.0, -depth - pad), (half + pad, half + pad, 0.0), dx, dim)
-    wall_pts = outer[~geo.inside_box(outer, (0.0, 0.0, -depth), (half, half, 0.0), dim)]
-    blocks = [ParticleBlock(points=wall_pts, kind=WALL, material_id=r_id, wall_condition=NO_SLIP),
-              ParticleBlock(points=rock_pts, kind=DYNAMIC, material_id=r_id)]
+    half, depth = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth
+    blocks = rock_blocks(dx, dim, half, depth, spec.wall_layers, r_id)
+    rock_pts = blocks[-1].points
     sat = spec.saturation
     pores = pore_points(spec)
     rho_pore = float(density_at_pressure(sat.initial_pore_pressure, 0.0, materials.table[w_id]))
@@ -167,7 +154,7 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     }
     state = assemble(spec, blocks, materials, planes=planes, domain=_domain(spec, jet),
                      extra_capacity=released, repulsion=repulsion, resolved=resolved, inflow=inflow,
-                     absorbing=_absorbing_layers(spec, half, depth))
+                     absorbing=absorbing_faces(dim, half, depth, spec.absorbing_thickness))
     probe = np.array([[0.0, 0.0, 0.0]])  # the impact point on the original surface, on the axis
     state.geometry = state.geometry._replace(probes=np.concatenate([state.geometry.probes, probe]))
     state.probe_names = [*state.probe_names, "impact"]

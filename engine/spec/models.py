@@ -15,6 +15,8 @@ from engine.spec.presets import PRESETS, preset
 
 Vector = Annotated[tuple[float, ...], Strict(False)]
 """A point or vector; a JSON/TOML array becomes the tuple (its items stay strict numbers)."""
+SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval unless sample_interval says otherwise
+MAX_SAMPLES = 200_000  # time-series rows a run may ask for (memory of the probe table)
 ADVANCED = {"x-advanced": True}  # json_schema_extra of a field that forms show under "advanced"
 
 
@@ -155,6 +157,22 @@ class ScenarioBase(Frozen):
     probes: list[Probe] = Field(default_factory=list, description="Points recorded every step.", json_schema_extra=ADVANCED)
     outflow: bool = Field(False, description="True: a particle leaving the domain is taken out of the "
                           "simulation (kind 3, counted in metrics); False: it stops the run as `escaped`.")
+    sample_interval: float | None = Field(None, gt=0, description="Simulated time between time-series rows "
+                                          "(timeseries.csv: totals and probes) [s]; None: output_interval / 20.",
+                                          json_schema_extra=ADVANCED)
+
+    @property
+    def resolved_sample_interval(self) -> float:
+        """Simulated time between time-series rows [s]."""
+        return self.sample_interval or self.output_interval / SAMPLES_PER_OUTPUT
+
+    @model_validator(mode="after")
+    def _check_sampling(self) -> "ScenarioBase":
+        if self.sample_interval is not None and self.sample_interval > self.output_interval:
+            raise ValueError("sample_interval: must not exceed output_interval")
+        if self.end_time / self.resolved_sample_interval > MAX_SAMPLES:
+            raise ValueError(f"sample_interval: end_time / sample_interval is over {MAX_SAMPLES} time-series rows")
+        return self
 
     def vector(self, v: Vector | None, name: str) -> tuple[float, float, float]:
         """A spec vector as (x, y, z) [same unit]; 2D vectors (x, z) get y = 0."""

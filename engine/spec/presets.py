@@ -5,6 +5,28 @@ from typing import Any
 
 from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, MieGruneisenWater
 
+def _hard_rock(name: str, *, density: float, young_modulus: float, poisson_ratio: float, tensile: float,
+               note: str) -> dict[str, Any]:
+    """A linear elastic rock for the stress-wave comparison of paper 001 (which does not tabulate its rocks):
+    generic handbook values, flagged L (literature value to verify), no failure by default."""
+    material = ElasticMaterial(density=density, young_modulus=young_modulus, poisson_ratio=poisson_ratio,
+                               av_alpha=2.5, av_beta=2.5)
+    c_p = (material.bulk_modulus + 4.0 * material.shear_modulus / 3.0) ** 0.5 / density ** 0.5
+    return {
+        "material": material,
+        "description": f"{name.capitalize()}, dry, linear elastic: E = {young_modulus / 1e9:g} GPa, nu = "
+                       f"{poisson_ratio:g}, rho = {density:g} kg/m^3 (P-wave speed {c_p:.0f} m/s). FLAG: generic "
+                       f"handbook values to verify (flag L); {note}; tensile strength ~{tensile / 1e6:g} MPa. "
+                       "No failure by default (stress waves only, as paper 001).",
+        "sources": {k: "generic handbook value (flag L: verify before quantitative use)"
+                    for k in ("density", "young_modulus", "poisson_ratio")}
+                   | {"av_alpha": "paper 000 §2.4", "av_beta": "paper 000 §2.4",
+                      "artificial_stress": "Gray, Monaghan & Swift 2001 (epsilon = 0.3)"},
+        "tensile_strength_pa": tensile,
+        "flags": {"density": "L", "young_modulus": "L", "poisson_ratio": "L", "tensile_strength_pa": "L"},
+    }
+
+
 PRESETS: dict[str, dict[str, Any]] = {
     "water": {
         "material": FluidMaterial(),
@@ -50,6 +72,14 @@ PRESETS: dict[str, dict[str, Any]] = {
         "tensile_strength_pa": 3.5e6,
         "flags": {"failure": "L"},
     },
+    **{name: _hard_rock(name, **values) for name, values in {
+        "granite": dict(density=2650.0, young_modulus=50.0e9, poisson_ratio=0.25, tensile=10.0e6,
+                        note="UCS 100-250 MPa; shared/data/material_parameters.csv granite_typical"),
+        "marble": dict(density=2700.0, young_modulus=40.0e9, poisson_ratio=0.25, tensile=7.0e6,
+                       note="UCS 50-180 MPa"),
+        "limestone": dict(density=2600.0, young_modulus=30.0e9, poisson_ratio=0.25, tensile=5.0e6,
+                          note="UCS 30-250 MPa"),
+    }.items()},
 }
 
 

@@ -13,12 +13,7 @@ from engine.warmup import WARMUP_RUNS
 from jobs.models import JobState, Lease
 from jobs.queue import JobQueue
 from jobs.store import JobStore
-from service.estimate import SAMPLES_PER_OUTPUT, estimate, measured_throughput
-
-
-def test_samples_per_output_is_the_engines():
-    from engine.integrate.simulation import SAMPLES_PER_OUTPUT as ENGINE
-    assert SAMPLES_PER_OUTPUT == ENGINE
+from service.estimate import estimate, measured_throughput
 
 
 @pytest.mark.parametrize("name, overrides", WARMUP_RUNS, ids=[n for n, _ in WARMUP_RUNS])

@@ -1,0 +1,53 @@
+"""The stress-wave read-outs (engine.analysis.waves) on synthetic travelling pulses with known answers."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.analysis.waves import (arrival_first_motion, arrival_peak_fraction, attenuation_fits,
+                                   full_width_half_maximum, peak_times, speed_fit)
+
+C = 4000.0  # pulse speed [m/s]
+T = np.arange(0.0, 4e-6, 2e-8)  # 20 ns samples, as the pulsed_jet default
+D = np.linspace(1e-3, 6e-3, 30)
+
+
+def pulse(amplitude: np.ndarray, rise: float = 1e-7) -> np.ndarray:
+    """(n_t, n_d) Gaussian pulses of the given peak amplitudes travelling at C from t = 0.2 us."""
+    lag = T[:, None] - 2e-7 - D[None, :] / C
+    return amplitude[None, :] * np.exp(-0.5 * (lag / rise) ** 2) * (lag > -6 * rise)
+
+
+def test_peak_fraction_rule_recovers_the_speed_independently_of_amplitude():
+    # A travelling shape: every arrival rule tied to the shape gives C; exact up to sampling (0.5 % here)
+    for scale in (1e6, 1e8):
+        signals = pulse(scale * (D / D[0]) ** -0.5)
+        assert speed_fit(D, arrival_peak_fraction(T, signals, 0.1))["speed_m_s"] == pytest.approx(C, rel=5e-3)
+        assert speed_fit(D, peak_times(T, signals))["speed_m_s"] == pytest.approx(C, rel=5e-3)
+
+
+def test_first_motion_rule_makes_speed_grow_with_amplitude():
+    # a fixed level is crossed earlier in a stronger pulse's rise, and the decay makes that lead shrink with
+    # distance: the apparent speed depends on the load (the threshold artefact the README warns of)
+    level = 2e6
+    weak = speed_fit(D, arrival_first_motion(T, pulse(1e7 * (D / D[0]) ** -1.0), level))["speed_m_s"]
+    strong = speed_fit(D, arrival_first_motion(T, pulse(1e8 * (D / D[0]) ** -1.0), level))["speed_m_s"]
+    assert strong > weak * 1.02
+    never = arrival_first_motion(T, pulse(np.full(len(D), 1e5)), level)
+    assert np.isnan(never).all()
+
+
+def test_attenuation_fits_recover_power_and_exponential_laws():
+    power = attenuation_fits(D, 5e7 * (D / D[0]) ** -1.3)
+    assert power["power_exponent"] == pytest.approx(1.3, rel=1e-9)
+    assert power["power_r2"] == pytest.approx(1.0)
+    exponential = attenuation_fits(D, 5e7 * np.exp(-400.0 * D))
+    assert exponential["exponential_rate_per_m"] == pytest.approx(400.0, rel=1e-9)
+    assert exponential["exponential_r2"] == pytest.approx(1.0)
+
+
+def test_full_width_at_half_maximum_of_a_gaussian():
+    sigma = 1e-7
+    signal = np.exp(-0.5 * ((T - 1e-6) / sigma) ** 2)
+    # 2 sqrt(2 ln 2) sigma = 2.355 sigma, within one sample (20 ns)
+    assert full_width_half_maximum(T, signal) == pytest.approx(2.3548 * sigma, abs=2e-8)
