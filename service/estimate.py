@@ -20,11 +20,13 @@ from pydantic import BaseModel, Field
 from engine.particles.fields import FIELDS
 from engine.scenarios import estimate_particle_count
 from engine.spec.models import BoxBody, CustomSpec, ElasticMaterial, FluidMaterial, ScenarioBase, WaterjetSpec
+from engine.spec.pulsed_jet import PulsedJetSpec
 from jobs.models import JobState
 from jobs.queue import JobQueue
 from jobs.store import JobStore
 
-DIAGNOSTIC_COLUMNS = 8  # time-series columns before the probes' (4 per probe)
+DIAGNOSTIC_COLUMNS = 8  # time-series columns before the probes'
+PROBE_COLUMNS = 9  # time-series columns per probe (engine.analysis.diagnostics.PROBE_QUANTITIES, checked by a test)
 RAM_PER_PARTICLE = 1300  # [bytes] peak RSS per particle, from `jetsph bench` (1230 MB at 1 M particles)
 SNAPSHOT_BYTES_PER_PARTICLE = 5 * 8 + sum(f.components * np.dtype(f.dtype).itemsize for f in FIELDS if f.output)
 """[bytes] one particle in one result.h5 step: the output fields plus position (3) and two stress invariants."""
@@ -37,7 +39,7 @@ class SpecEstimate(BaseModel):
 
     particles: int = Field(description="Particles the run holds at most [-].")
     outputs: int = Field(description="result.h5 snapshots, t = 0 included [-].")
-    samples: int = Field(description="timeseries.csv rows [-] (20 per output interval).")
+    samples: int = Field(description="timeseries.csv rows [-] (end_time / sample_interval; 20 per output interval by default).")
     dt_s: float = Field(description="CFL time step cfl h / (c_max + v_ref) [s].")
     steps: int = Field(description="Time steps to end_time at dt_s [-].")
     throughput: float = Field(description="Particle-steps per second the wall time assumes [1/s].")
@@ -46,7 +48,7 @@ class SpecEstimate(BaseModel):
     wall_s: float = Field(description="Estimated stepping wall time [s] (compiling and writing not included).")
     memory_bytes: int = Field(description="Estimated peak memory of the job process [bytes].")
     series_bytes: int = Field(description="Of which the time-series buffer, sized by end_time / "
-                              "output_interval [bytes].")
+                              "sample_interval [bytes].")
     disk_bytes: int = Field(description="Estimated size of result.h5, checkpoint and time series [bytes].")
 
 
@@ -68,11 +70,22 @@ def _custom_reference_speed(spec: CustomSpec) -> float:
     return max(max(speeds), math.sqrt(2.0 * spec.gravity * max(heights)), 1e-3)
 
 
+def probe_count(spec: ScenarioBase) -> int:
+    """Probes a run records: the spec's own, the jet scenarios' impact point, the pulsed jet's lines and
+    test points (engine.scenarios.pulsed_jet)."""
+    if isinstance(spec, PulsedJetSpec):
+        return len(spec.probes) + 1 + 3 * spec.waves.points_per_line + len(spec.waves.test_points)
+    return len(spec.probes) + (1 if isinstance(spec, WaterjetSpec) else 0)
+
+
 def signal_speeds(spec: ScenarioBase) -> tuple[float, float]:
     """(largest sound speed c_max, reference speed v_ref) [m/s] of a scenario."""
     if isinstance(spec, WaterjetSpec):
         v = spec.resolved_jet_velocity
-        return max(spec.water_sound_speed or 10.0 * v, _p_wave_speed(spec.rock_material())), v
+        return max(spec.resolved_water_sound_speed, _p_wave_speed(spec.rock_material())), v
+    if isinstance(spec, PulsedJetSpec):
+        v = spec.slug.velocity
+        return max(spec.water_sound_speed, _p_wave_speed(spec.rock_material())), v
     v = _custom_reference_speed(spec)
     speeds = [(m.sound_speed or 10.0 * v) if isinstance(m, FluidMaterial) else _p_wave_speed(m)
               for m in spec.materials.values()]
@@ -102,7 +115,7 @@ def estimate(spec: ScenarioBase, *, throughput: float, measured: bool) -> SpecEs
     c_max, v_ref = signal_speeds(spec)
     dt = spec.numerics.cfl * spec.numerics.smoothing_ratio * spec.particle_spacing / (c_max + v_ref)
     steps = math.ceil(spec.end_time / dt)
-    series = samples * (DIAGNOSTIC_COLUMNS + 4 * len(spec.probes))  # float64 values
+    series = samples * (DIAGNOSTIC_COLUMNS + PROBE_COLUMNS * probe_count(spec))  # float64 values
     return SpecEstimate(
         particles=particles, outputs=outputs, samples=samples, dt_s=dt, steps=steps, throughput=throughput,
         throughput_source="measured" if measured else "configured", wall_s=particles * steps / throughput,

@@ -2,7 +2,6 @@
 x = 0 (, y = 0), its wall particles, and its non-reflecting layers (engine.boundaries.absorbing)."""
 from __future__ import annotations
 
-
 from engine.particles.fields import DYNAMIC, NO_SLIP, WALL
 from engine.scenarios import geometry as geo
 from engine.scenarios.state import ParticleBlock

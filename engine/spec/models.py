@@ -170,8 +170,9 @@ class ScenarioBase(Frozen):
     def _check_sampling(self) -> "ScenarioBase":
         if self.sample_interval is not None and self.sample_interval > self.output_interval:
             raise ValueError("sample_interval: must not exceed output_interval")
-        if self.end_time / self.resolved_sample_interval > MAX_SAMPLES:
-            raise ValueError(f"sample_interval: end_time / sample_interval is over {MAX_SAMPLES} time-series rows")
+        if not self.end_time <= MAX_SAMPLES * self.resolved_sample_interval:  # also when the interval underflows to 0
+            raise ValueError(f"sample_interval: end_time / sample_interval (None: output_interval / "
+                             f"{SAMPLES_PER_OUTPUT}) asks for over {MAX_SAMPLES} time-series rows")
         return self
 
     def vector(self, v: Vector | None, name: str) -> tuple[float, float, float]:

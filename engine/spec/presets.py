@@ -5,6 +5,7 @@ from typing import Any
 
 from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, MieGruneisenWater
 
+
 def _hard_rock(name: str, *, density: float, young_modulus: float, poisson_ratio: float, tensile: float,
                note: str) -> dict[str, Any]:
     """A linear elastic rock for the stress-wave comparison of paper 001 (which does not tabulate its rocks):

@@ -27,8 +27,10 @@ class SlugSpec(Frozen):
     leading_edge: Literal["flat", "hemispherical"] = Field(
         "flat", description="Shape of the front that meets the rock: 'flat' (a cylinder; its first contact "
         "is the 1D water hammer) or 'hemispherical' (a half sphere of the slug's radius, part of `length`).")
-    standoff: float = Field(3.0e-4, gt=0, description="Distance from the first slug's leading edge to the rock "
-                            "surface at t = 0 [m] (the flight before it is not simulated).")
+    standoff: float = Field(3.0e-4, ge=0, description="Distance from the first slug's leading edge to the rock "
+                            "surface at t = 0 [m] (the flight before it is not simulated); 0: in contact at t = 0 "
+                            "(its front layer one lattice spacing above the rock's top layer). Water and rock interact "
+                            "from one kernel support (2.6 dx) apart, so a slug in flight loads the rock over 2.6 dx / v.")
 
     @property
     def resolved_gap(self) -> float:
@@ -146,8 +148,6 @@ class PulsedJetSpec(ScenarioBase):
             raise ValueError(f"slug.diameter: {slug.diameter} m is under 4 particle spacings; refine particle_spacing")
         if slug.length < 2.0 * dx or (slug.leading_edge == "hemispherical" and slug.length < 0.5 * slug.diameter):
             raise ValueError("slug.length: must be at least 2 spacings (and the radius for a hemispherical edge)")
-        if slug.standoff < 2.0 * dx:
-            raise ValueError("slug.standoff: must be at least 2 particle spacings")
         if slug.count > 1 and slug.resolved_gap < 2.0 * dx:
             raise ValueError(f"slug.frequency: the slugs would be {slug.resolved_gap:.3g} m apart (under 2 spacings); "
                              "lower the frequency or shorten the slugs")
@@ -161,7 +161,7 @@ class PulsedJetSpec(ScenarioBase):
                              f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
         try:
             self.rock_material()
-        except Exception as exc:  # noqa: BLE001 - reported with the field named
+        except Exception as exc:
             raise ValueError(f"rock_overrides: {exc}") from None
         for k, point in enumerate(self.waves.test_points):
             if point.radius > half - layer or point.depth > depth - layer:

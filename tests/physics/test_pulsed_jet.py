@@ -63,6 +63,15 @@ def test_peak_fraction_front_travels_at_the_p_wave_speed(granite_200):
     assert granite_200["axis"]["speed_peak_fraction_m_s"] == pytest.approx(c_p, rel=0.03)
 
 
+@pytest.mark.xfail(strict=True, reason="measured: the surface line's peak-time fit gives 22150 m/s (R^2 0.05) at "
+                   "200 m/s; the slug's stagnation load keeps the points within ~1.5 mm of the axis at their peak "
+                   "to the end, so the fit does not follow the Rayleigh band (about 2500 m/s by eye on "
+                   "time_space.png; a slug placed in contact gives 2461 m/s, -2.4 %, not yet a test)")
+def test_surface_wave_travels_at_the_rayleigh_speed(granite_200):
+    c_r = granite_200["rock_wave_speeds"]["rayleigh_m_s"]
+    assert granite_200["surface"]["speed_peak_time_m_s"] == pytest.approx(c_r, rel=0.05)
+
+
 def test_threshold_rules_disagree_where_the_paper_trend_lives(granite_100, granite_200):
     # The two arrival rules give different "speeds", and the first-motion (absolute level) one moves with the
     # jet speed: measured 4404 m/s at 100 m/s and 5166 m/s at 200 m/s (+17 %), the peak-fraction one

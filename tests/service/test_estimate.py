@@ -13,7 +13,19 @@ from engine.warmup import WARMUP_RUNS
 from jobs.models import JobState, Lease
 from jobs.queue import JobQueue
 from jobs.store import JobStore
-from service.estimate import estimate, measured_throughput
+from service.estimate import PROBE_COLUMNS, estimate, measured_throughput, probe_count
+
+
+def test_probe_columns_are_the_engines():
+    from engine.analysis.diagnostics import N_PROBE_QUANTITIES
+    assert PROBE_COLUMNS == N_PROBE_QUANTITIES
+
+
+@pytest.mark.parametrize("name", ["waterjet_2d", "pulsed_jet_2d"])
+def test_probe_count_is_the_builders(name):
+    from engine.scenarios import build
+    spec = parse_spec(read_spec_file(example_path(name)))
+    assert probe_count(spec) == len(build(spec).probe_names)
 
 
 @pytest.mark.parametrize("name, overrides", WARMUP_RUNS, ids=[n for n, _ in WARMUP_RUNS])

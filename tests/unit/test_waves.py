@@ -4,8 +4,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from engine.analysis.waves import (arrival_first_motion, arrival_peak_fraction, attenuation_fits,
-                                   full_width_half_maximum, peak_times, speed_fit)
+from engine.analysis.waves import (
+    arrival_first_motion,
+    arrival_peak_fraction,
+    attenuation_fits,
+    full_width_half_maximum,
+    peak_times,
+    speed_fit,
+)
 
 C = 4000.0  # pulse speed [m/s]
 T = np.arange(0.0, 4e-6, 2e-8)  # 20 ns samples, as the pulsed_jet default
