@@ -12,7 +12,8 @@ LS-DYNA, which paper 001 uses, calls it "effective stress"):
 - arrival, peak-time rule: the time of the point's peak (parabolic interpolation); on the surface line it
   follows the Rayleigh wave, the largest surface motion;
 - propagation speed: 1 / slope of the least-squares line of arrival time against distance, with its R^2,
-  over the points at least `fit_from` from the impact point;
+  over the points at least `fit_from` from the impact point; null where R^2 < MIN_SPEED_R2 (no front
+  crosses the line: e.g. the wave has not arrived, or a steady load holds the points at their peak);
 - attenuation of the peak signal with distance: power law peak = A d^-n (fit of log peak on log d) and
   exponential peak = A exp(-alpha d) (fit of log peak on d), each with its R^2;
 - influence area and volume: the rock (in its initial lattice cells) whose largest von Mises stress over the
@@ -38,6 +39,7 @@ from engine.io.wave_plots import plot_waves
 from engine.particles.fields import DYNAMIC
 
 SIGNAL = "rock_von_mises"
+MIN_SPEED_R2 = 0.5  # a line explaining less than half the arrival times' variance is no travelling front
 LINE_QUANTITIES = ("rock_von_mises", "rock_max_principal", "rock_pressure", "rock_sigma_zz", "velocity_x",
                    "velocity_z")
 
@@ -92,9 +94,10 @@ def linear_fit(x: np.ndarray, y: np.ndarray) -> dict:
 
 
 def speed_fit(distance: np.ndarray, arrival: np.ndarray) -> dict:
-    """Propagation speed [m/s] = 1 / slope of arrival [s] against distance [m], with R^2."""
+    """Propagation speed [m/s] = 1 / slope of arrival [s] against distance [m], with R^2 (NaN: no front)."""
     fit = linear_fit(distance, arrival)
-    speed = 1.0 / fit["slope"] if np.isfinite(fit["slope"]) and fit["slope"] > 0 else float("nan")
+    front = np.isfinite(fit["slope"]) and fit["slope"] > 0 and fit["r2"] >= MIN_SPEED_R2
+    speed = 1.0 / fit["slope"] if front else float("nan")
     return {"speed_m_s": speed, "r2": fit["r2"], "intercept_s": fit["intercept"], "points": fit["points"]}
 
 

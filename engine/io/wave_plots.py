@@ -17,7 +17,7 @@ from engine.particles.fields import WALL
 MPA, US, MM = 1e-6, 1e6, 1e3
 FRONTS = (("peak_fraction", "w", "--", "front, peak-fraction rule"),
           ("first_motion", "#ffd000", ":", "front, first-motion rule"),
-          ("peak_time", "#00e0ff", "-.", "peak (Rayleigh on the surface)"))
+          ("peak_time", "#00e0ff", "-.", "peak, peak-time rule (surface: Rayleigh)"))
 
 
 def _signals(table, col, line: str, n: int) -> np.ndarray:
@@ -43,7 +43,7 @@ def time_space(png: Path, t, table, col, lines: dict, waves: dict) -> Path:
         ax.set_xlabel("time [µs]")
         ax.set_ylabel("distance from the impact point [mm]")
         ax.set_title(f"{name} line", fontsize=10)
-        ax.legend(fontsize=7, loc="lower right")
+        ax.legend(fontsize=7, loc="upper left")
     fig.suptitle("Stress waves in time and space", fontsize=11)
     fig.savefig(png, dpi=110)
     plt.close(fig)

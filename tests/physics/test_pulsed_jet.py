@@ -63,8 +63,8 @@ def test_peak_fraction_front_travels_at_the_p_wave_speed(granite_200):
     assert granite_200["axis"]["speed_peak_fraction_m_s"] == pytest.approx(c_p, rel=0.03)
 
 
-@pytest.mark.xfail(strict=True, reason="measured: the surface line's peak-time fit gives 22150 m/s (R^2 0.05) at "
-                   "200 m/s; the slug's stagnation load keeps the points within ~1.5 mm of the axis at their peak "
+@pytest.mark.xfail(strict=True, reason="measured: the surface line's peak-time fit finds no front at 200 m/s "
+                   "(R^2 0.05, so the speed is null; the line's slope gives 22150 m/s); the slug's stagnation load keeps the points within ~1.5 mm of the axis at their peak "
                    "to the end, so the fit does not follow the Rayleigh band (about 2500 m/s by eye on "
                    "time_space.png; a slug placed in contact gives 2461 m/s, -2.4 %, not yet a test)")
 def test_surface_wave_travels_at_the_rayleigh_speed(granite_200):
@@ -123,3 +123,34 @@ def test_load_duration_is_of_the_order_of_radius_over_sound_speed(granite_200):
     # measured FWHM 0.56 us vs r / c_w = 0.34 us at 200 m/s (0.74 us at 100 m/s); "of the order": within a factor of 3
     hammer = granite_200["water_hammer"]
     assert hammer["load_duration_scale_s"] / 3 < hammer["load_duration_fwhm_s"] < 3 * hammer["load_duration_scale_s"]
+
+
+# ---- 3D: the shipped quarter model (paper 001's set-up), full resolution: 102,608 particles, 354 steps,
+# 321 s on 2 cores, so marked `long` (deselected by default; `python3 -m pytest -m long` runs it)
+@pytest.fixture(scope="module")
+def granite_3d(warm_engine, tmp_path_factory):
+    spec = parse_spec(read_spec_file(example_path("pulsed_jet_3d")))
+    result = run_scenario(spec, tmp_path_factory.mktemp("granite_3d"))
+    assert result.status == "done", result.reason
+    return result.metrics["scenario"]["waves"]
+
+
+@pytest.mark.long
+def test_3d_p_wave_speed(granite_3d):
+    # measured 4816 m/s vs 4758 m/s (+1.2 %, R^2 0.998): the axis peak, fitted from 1 mm to 5.9 mm
+    c_p = granite_3d["rock_wave_speeds"]["p_wave_m_s"]
+    assert granite_3d["axis"]["speed_peak_time_m_s"] == pytest.approx(c_p, rel=0.03)
+
+
+@pytest.mark.long
+def test_3d_surface_wave_speed(granite_3d):
+    # measured 2575 m/s vs c_R = 2521 m/s (+2.1 %, R^2 0.985): the surface peak, from 1 mm to 3.9 mm
+    c_r = granite_3d["rock_wave_speeds"]["rayleigh_m_s"]
+    assert granite_3d["surface"]["speed_peak_time_m_s"] == pytest.approx(c_r, rel=0.05)
+
+
+@pytest.mark.long
+def test_3d_water_hammer(granite_3d):
+    # measured 263.6 MPa vs v Z_w Z_r / (Z_w + Z_r) = 264.9 MPa (-0.5 %); load FWHM 0.50 us vs r / c_w 0.34 us
+    hammer = granite_3d["water_hammer"]
+    assert hammer["measured_peak_pa"] == pytest.approx(hammer["acoustic_pa"], rel=0.10)

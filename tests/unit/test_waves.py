@@ -57,3 +57,9 @@ def test_full_width_at_half_maximum_of_a_gaussian():
     signal = np.exp(-0.5 * ((T - 1e-6) / sigma) ** 2)
     # 2 sqrt(2 ln 2) sigma = 2.355 sigma, within one sample (20 ns)
     assert full_width_half_maximum(T, signal) == pytest.approx(2.3548 * sigma, abs=2e-8)
+
+
+def test_no_front_gives_no_speed():
+    # arrival times scattered around a constant: R^2 ~ 0 < MIN_SPEED_R2, so no speed is reported
+    rng = np.random.default_rng(0)
+    assert np.isnan(speed_fit(D, 1e-6 + 1e-8 * rng.standard_normal(len(D)))["speed_m_s"])
