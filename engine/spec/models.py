@@ -16,7 +16,6 @@ from engine.spec.presets import PRESETS, preset
 Vector = Annotated[tuple[float, ...], Strict(False)]
 """A point or vector; a JSON/TOML array becomes the tuple (its items stay strict numbers)."""
 SAMPLES_PER_OUTPUT = 20  # time-series rows per output interval unless sample_interval says otherwise
-MAX_SAMPLES = 200_000  # time-series rows a run may ask for (memory of the probe table)
 ADVANCED = {"x-advanced": True}  # json_schema_extra of a field that forms show under "advanced"
 
 
@@ -170,9 +169,6 @@ class ScenarioBase(Frozen):
     def _check_sampling(self) -> "ScenarioBase":
         if self.sample_interval is not None and self.sample_interval > self.output_interval:
             raise ValueError("sample_interval: must not exceed output_interval")
-        if not self.end_time <= MAX_SAMPLES * self.resolved_sample_interval:  # also when the interval underflows to 0
-            raise ValueError(f"sample_interval: end_time / sample_interval (None: output_interval / "
-                             f"{SAMPLES_PER_OUTPUT}) asks for over {MAX_SAMPLES} time-series rows")
         return self
 
     def vector(self, v: Vector | None, name: str) -> tuple[float, float, float]:

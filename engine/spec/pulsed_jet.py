@@ -161,7 +161,7 @@ class PulsedJetSpec(ScenarioBase):
                              f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
         try:
             self.rock_material()
-        except Exception as exc:
+        except Exception as exc:  # noqa: BLE001 - reported with the field named
             raise ValueError(f"rock_overrides: {exc}") from None
         for k, point in enumerate(self.waves.test_points):
             if point.radius > half - layer or point.depth > depth - layer:

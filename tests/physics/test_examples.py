@@ -29,8 +29,8 @@ COARSEN = {  # example -> factor on its particle_spacing [-]
     "waterjet_2d": 2.5,
     "waterjet_saturated_2d": 2.5,
     "waterjet_saturated_3d": 2.5,
-    "pulsed_jet_2d": 1.25,  # 0.125 mm: the 0.3 mm standoff stays over 2 spacings
-    "pulsed_jet_3d": 1.6,  # 0.2 mm: 5 particles across the slug, the 0.4 mm standoff 2 spacings
+    "pulsed_jet_2d": 2.0,  # 0.2 mm: 5 particles across the slug
+    "pulsed_jet_3d": 2.0,  # 0.25 mm: 4 across the slug, the coarsest its spec accepts (the physics is a long test)
 }
 SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=8, width=3)}  # 2.5x the example's dx, walls moved
 
