@@ -215,9 +215,9 @@ def pulsed_jet_metrics(spec, sim, rows: list[list[float]], columns: list[str], o
     t = table[:, col["time"]]
     waves: dict = {"signal": "von Mises stress of the rock (LS-DYNA 'effective stress')",
                    "rock_wave_speeds": resolved["rock_wave_speeds"]}
+    signals = {name: line_signals(table, col, name, len(line["distance_m"]), SIGNAL) for name, line in lines.items()}
     for name, line in lines.items():
-        distance = np.asarray(line["distance_m"])
-        waves[name] = analyse_line(t, distance, line_signals(table, col, name, len(distance), SIGNAL), spec)
+        waves[name] = analyse_line(t, np.asarray(line["distance_m"]), signals[name], spec)
     water = table[:, col["impact_water_pressure"]]
     hammer = resolved["water_hammer"]
     measured = float(np.nanmax(water)) if np.isfinite(water).any() else float("nan")
@@ -229,5 +229,6 @@ def pulsed_jet_metrics(spec, sim, rows: list[list[float]], columns: list[str], o
     waves["test_points"] = point_facts(t, table, col, spec, resolved["loading_duration_s"])
     write_wave_tables(out_dir, t, table, col, lines, spec)
     water_id = sim.state.materials.id_of("water")
-    waves["images"] = [p.name for p in plot_waves(out_dir, t, table, col, lines, waves, spec, water_id)]
+    test_signals = {p.name: table[:, col[f"tp_{p.name}_{SIGNAL}"]] for p in spec.waves.test_points}
+    waves["images"] = [p.name for p in plot_waves(out_dir, t, signals, test_signals, lines, waves, spec, water_id)]
     return {"waves": waves}

@@ -20,16 +20,12 @@ FRONTS = (("peak_fraction", "w", "--", "front, peak-fraction rule"),
           ("peak_time", "#00e0ff", "-.", "peak, peak-time rule (surface: Rayleigh)"))
 
 
-def _signals(table, col, line: str, n: int) -> np.ndarray:
-    return table[:, [col[f"{line}_{k:03d}_rock_von_mises"] for k in range(n)]]
-
-
-def time_space(png: Path, t, table, col, lines: dict, waves: dict) -> Path:
+def time_space(png: Path, t, signals: dict, lines: dict, waves: dict) -> Path:
     """Distance against time coloured by the effective stress, one panel per line, fitted fronts drawn."""
     fig, axes = plt.subplots(1, len(lines), figsize=(5.2 * len(lines), 4.4), constrained_layout=True)
     for ax, (name, line) in zip(np.atleast_1d(axes), lines.items()):
         d = np.asarray(line["distance_m"])
-        s = np.nan_to_num(_signals(table, col, name, len(d)), nan=0.0)
+        s = np.nan_to_num(signals[name], nan=0.0)
         mesh = ax.pcolormesh(t * US, d * MM, s.T * MPA, shading="nearest", cmap="magma")
         fig.colorbar(mesh, ax=ax, label="von Mises (effective) stress [MPa]")
         facts = waves[name]
@@ -50,16 +46,16 @@ def time_space(png: Path, t, table, col, lines: dict, waves: dict) -> Path:
     return png
 
 
-def waveforms(png: Path, t, table, col, lines: dict, spec) -> Path:
+def waveforms(png: Path, t, signals: dict, test_signals: dict, lines: dict, spec) -> Path:
     """The effective stress over time at four distances down the axis, and at each test point."""
     fig, (ax_line, ax_tp) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
     d = np.asarray(lines["axis"]["distance_m"])
-    s = _signals(table, col, "axis", len(d))
+    s = signals["axis"]
     for k in np.linspace(0, len(d) - 1, 4).round().astype(int):
         ax_line.plot(t * US, s[:, k] * MPA, lw=1.1, label=f"d = {d[k] * MM:.2f} mm")
     ax_line.set_title("axis line", fontsize=10)
     for point in spec.waves.test_points:
-        ax_tp.plot(t * US, table[:, col[f"tp_{point.name}_rock_von_mises"]] * MPA, lw=1.1,
+        ax_tp.plot(t * US, test_signals[point.name] * MPA, lw=1.1,
                    label=f"{point.name} (r {point.radius * MM:.2f}, depth {point.depth * MM:.2f} mm)")
     ax_tp.set_title("test points", fontsize=10)
     for ax in (ax_line, ax_tp):
@@ -102,14 +98,16 @@ def stress_section(png: Path, result_h5: Path, dx: float, dimension: int, wanted
     return png
 
 
-def plot_waves(out_dir: Path, t, table, col, lines: dict, waves: dict, spec, water_id: int) -> list[Path]:
-    """Every pulsed-jet picture into out_dir/images; returns their paths."""
+def plot_waves(out_dir: Path, t, signals: dict, test_signals: dict, lines: dict, waves: dict, spec,
+               water_id: int) -> list[Path]:
+    """Every pulsed-jet picture into out_dir/images; returns their paths. signals: (time x point) effective
+    stress by line; test_signals: effective stress by test point [Pa]."""
     images = out_dir / "images"
     images.mkdir(exist_ok=True)
     resolved_speed = waves["rock_wave_speeds"]["p_wave_m_s"]
     contact = spec.slug.standoff / spec.slug.velocity
     wanted = contact + 0.5 * spec.resolved_rock_depth / resolved_speed
-    return [time_space(images / "time_space.png", t, table, col, lines, waves),
-            waveforms(images / "waveforms.png", t, table, col, lines, spec),
+    return [time_space(images / "time_space.png", t, signals, lines, waves),
+            waveforms(images / "waveforms.png", t, signals, test_signals, lines, spec),
             stress_section(images / "stress_section.png", out_dir / "result.h5", spec.particle_spacing,
                            spec.dimension, wanted, water_id)]

@@ -67,10 +67,10 @@ def probe_lines(spec: PulsedJetSpec) -> dict[str, dict[str, np.ndarray]]:
     return out
 
 
-def water_hammer(spec: PulsedJetSpec, rock_density: float, p_wave_speed: float) -> dict:
+def water_hammer(spec: PulsedJetSpec, water_density: float, rock_density: float, p_wave_speed: float) -> dict:
     """First-contact pressure of a flat slug: acoustic v Z_w Z_r / (Z_w + Z_r) with Z = rho c, and with the
     water's shock impedance rho0 (c0 + s u_p) (the rock stays acoustic); and the load-duration scale r / c0."""
-    v, rho_w, c_w = spec.slug.velocity, 1000.0, spec.water_sound_speed
+    v, rho_w, c_w = spec.slug.velocity, water_density, spec.water_sound_speed
     z_w, z_r = rho_w * c_w, rock_density * p_wave_speed
     s = SHOCK_SLOPE[spec.water_model]
     # rho_w (c_w + s u) u = z_r (v - u): the water's particle-velocity jump u [m/s]
@@ -121,7 +121,7 @@ def build_pulsed_jet(spec: PulsedJetSpec) -> InitialState:
         "slug_contact_times_s": [(slug.standoff + k * train) / slug.velocity for k in range(slug.count)],
         "loading_duration_s": slug.length / slug.velocity,
         "water_sound_speed_m_s": water.sound_speed, "water_model": spec.water_model,
-        "rock_wave_speeds": speeds, "water_hammer": water_hammer(spec, rock.density, speeds["p_wave_m_s"]),
+        "rock_wave_speeds": speeds, "water_hammer": water_hammer(spec, water.density, rock.density, speeds["p_wave_m_s"]),
         "rock_failure": rock.failure.model_dump(),
         "model_fraction": "half (symmetry plane x=0)" if dim == 2 else "quarter (planes x=0, y=0)",
         "probe_lines": {name: {"distance_m": line["distance"].tolist(), "points_m": line["points"].tolist()}

@@ -11,7 +11,7 @@ from pydantic import ConfigDict, Field, Strict, model_validator
 
 from engine.spec.base import Frozen, _tagged
 from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, Material
-from engine.spec.presets import PRESETS, preset
+from engine.spec.presets import check_elastic_preset, preset
 
 Vector = Annotated[tuple[float, ...], Strict(False)]
 """A point or vector; a JSON/TOML array becomes the tuple (its items stay strict numbers)."""
@@ -408,13 +408,7 @@ class WaterjetSpec(ScenarioBase):
             raise ValueError("output_interval: must not exceed end_time")
         for k, p in enumerate(self.probes):
             self.vector(p.position, f"probes.{k}.position")
-        if self.rock not in PRESETS or not isinstance(PRESETS[self.rock]["material"], ElasticMaterial):
-            raise ValueError(f"rock: {self.rock!r} is not an elastic preset; known: "
-                             f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
-        try:
-            preset(self.rock, **self.rock_overrides)
-        except Exception as exc:  # noqa: BLE001 - reported with the field named
-            raise ValueError(f"rock_overrides: {exc}") from None
+        check_elastic_preset(self.rock, self.rock_overrides)
         return self
 
     def rock_material(self) -> ElasticMaterial:

@@ -74,12 +74,12 @@ PRESETS: dict[str, dict[str, Any]] = {
         "flags": {"failure": "L"},
     },
     **{name: _hard_rock(name, **values) for name, values in {
-        "granite": dict(density=2650.0, young_modulus=50.0e9, poisson_ratio=0.25, tensile=10.0e6,
-                        note="UCS 100-250 MPa; shared/data/material_parameters.csv granite_typical"),
-        "marble": dict(density=2700.0, young_modulus=40.0e9, poisson_ratio=0.25, tensile=7.0e6,
-                       note="UCS 50-180 MPa"),
-        "limestone": dict(density=2600.0, young_modulus=30.0e9, poisson_ratio=0.25, tensile=5.0e6,
-                          note="UCS 30-250 MPa"),
+        "granite": {"density": 2650.0, "young_modulus": 50.0e9, "poisson_ratio": 0.25, "tensile": 10.0e6,
+                        "note": "UCS 100-250 MPa; shared/data/material_parameters.csv granite_typical"},
+        "marble": {"density": 2700.0, "young_modulus": 40.0e9, "poisson_ratio": 0.25, "tensile": 7.0e6,
+                       "note": "UCS 50-180 MPa"},
+        "limestone": {"density": 2600.0, "young_modulus": 30.0e9, "poisson_ratio": 0.25, "tensile": 5.0e6,
+                          "note": "UCS 30-250 MPa"},
     }.items()},
 }
 
@@ -89,6 +89,18 @@ def catalogue() -> list[dict[str, Any]]:
     return [{"name": name, "model": entry["material"].model, "description": entry["description"],
              "parameters": entry["material"].model_dump(), "sources": entry["sources"]}
             for name, entry in PRESETS.items()]
+
+
+def check_elastic_preset(name: str, overrides: dict[str, Any]) -> None:
+    """ValueError naming the field (`rock` or `rock_overrides`) unless `name` is an elastic preset that takes
+    `overrides`; the jet scenarios' rock check."""
+    elastic = sorted(k for k, e in PRESETS.items() if isinstance(e["material"], ElasticMaterial))
+    if name not in elastic:
+        raise ValueError(f"rock: {name!r} is not an elastic preset; known: {elastic}")
+    try:
+        preset(name, **overrides)
+    except Exception as exc:  # noqa: BLE001 - reported with the field named
+        raise ValueError(f"rock_overrides: {exc}") from None
 
 
 def preset(name: str, **overrides: Any):

@@ -10,7 +10,7 @@ from pydantic import Field, model_validator
 from engine.spec.base import Frozen
 from engine.spec.materials import ElasticMaterial, FailureSpec
 from engine.spec.models import ADVANCED, PHYSICAL_WATER_SOUND_SPEED, SCENARIO_MODELS, ScenarioBase
-from engine.spec.presets import PRESETS, preset
+from engine.spec.presets import check_elastic_preset, preset
 
 
 class SlugSpec(Frozen):
@@ -156,13 +156,7 @@ class PulsedJetSpec(ScenarioBase):
             raise ValueError("rock_width: must be at least 2 slug diameters (rock_depth at least 10 spacings)")
         if layer > 0.5 * min(half, depth):
             raise ValueError("absorbing_thickness: must be under half the rock depth and a quarter of its width")
-        if self.rock not in PRESETS or not isinstance(PRESETS[self.rock]["material"], ElasticMaterial):
-            raise ValueError(f"rock: {self.rock!r} is not an elastic preset; known: "
-                             f"{sorted(k for k, e in PRESETS.items() if isinstance(e['material'], ElasticMaterial))}")
-        try:
-            self.rock_material()
-        except Exception as exc:  # noqa: BLE001 - reported with the field named
-            raise ValueError(f"rock_overrides: {exc}") from None
+        check_elastic_preset(self.rock, self.rock_overrides)
         for k, point in enumerate(self.waves.test_points):
             if point.radius > half - layer or point.depth > depth - layer:
                 raise ValueError(f"waves.test_points.{k}: lies outside the rock in front of its absorbing layers")
