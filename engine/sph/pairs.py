@@ -6,8 +6,10 @@ water (phase PORE_WATER) against rock. Each function returns its pair's share of
 (a_x, a_y, a_z, continuity, density diffusion, energy, XSPH_x, XSPH_y, XSPH_z), and adds the velocity
 gradient of solids to `grad_v` and the pore-water and rock kernel sums to `sums` (see engine.sph.rates).
 
-Shared by every class: momentum paper 000 eq. 12 with the total stress sigma = -P I + s (eq. 14) and
-Monaghan artificial viscosity (eqs. 16-18), whose isotropic part `iso` also sets the energy rate
+Shared by every class, and computed once per pair by the fused loop (engine.sph.rates), which passes it in:
+j's mass and density, v_ij . grad W, the Monaghan artificial viscosity Pi_ij (eqs. 16-18) and the isotropic
+factor iso = p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij of momentum paper 000 eq. 12 with the total stress
+sigma = -P I + s (eq. 14). iso also sets the energy rate
 0.5 m_j iso v_ij . grad W (pressure and viscous work); continuity eq. 11, sum m_j v_ij . grad W, the form
 that pairs with the sigma / rho^2 momentum so that the pressure work equals the change of EOS energy.
 """
@@ -20,12 +22,10 @@ from engine.materials import failure
 from engine.materials.table import IS_SOLID, RHO0, SOUND, VISC
 from engine.particles.fields import (
     FREE_SLIP,
-    MASS,
     MAT,
     PHASE,
     PORE_WATER,
     PRES,
-    RHO,
     SDEV,
     VBC,
     VEL,
@@ -33,7 +33,6 @@ from engine.particles.fields import (
 )
 from engine.sph.kernels import kernel_value
 from engine.sph.pair_terms import (
-    artificial_viscosity,
     density_diffusion,
     fracture_repulsion,
     laminar_viscosity,
@@ -90,16 +89,11 @@ def _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz):
 
 
 @inline
-def fluid_fluid(real, ints, i, j, row_i, row_j, prm, r, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i):
+def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso):
     """Water on water: eq. 12 pressure and viscosity, Morris et al. (1997) laminar viscosity (paper 004
     eq. 32); within one fluid, delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic
     correction of Fourtakas et al. 2019) and XSPH."""
     h = prm.h
-    rho_j, m_j = real[RHO, j], real[MASS, j]
-    vol_j = m_j / rho_j
-    vdotg = vx * gx + vy * gy + vz * gz
-    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
-           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j))
     ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
     if row_i[VISC] > 0.0:
         visc = laminar_viscosity(f, r2, h, m_j, row_i[VISC], row_j[VISC], rho_i, rho_j)
@@ -110,7 +104,7 @@ def fluid_fluid(real, ints, i, j, row_i, row_j, prm, r, r2, f, dx, dy, dz, gx, g
     if ints[MAT, j] == ints[MAT, i]:
         if prm.density_diffusion > 0.0:
             drho = density_diffusion(prm.density_diffusion, h, row_i[SOUND], row_i[RHO0], prm.gravity, dz, rho_i,
-                                     rho_j, f, r2, vol_j)
+                                     rho_j, f, r2, m_j / rho_j)
         if prm.xsph_epsilon > 0.0:
             w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
             sx, sy, sz = -w * vx, -w * vy, -w * vz
@@ -118,17 +112,18 @@ def fluid_fluid(real, ints, i, j, row_i, row_j, prm, r, r2, f, dx, dy, dz, gx, g
 
 
 @inline
-def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i, grad_v):
+def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso, s_i,
+         grad_v):
     """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
     law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
-    extrapolated velocity; for a solid, its own deviatoric stress and the wall in its velocity gradient."""
+    extrapolated velocity; for a solid, both deviatoric stresses (the wall's mirrors the solid's) and the wall
+    in its velocity gradient."""
     h = prm.h
-    rho_j, m_j = real[RHO, j], real[MASS, j]
-    vdotg = vx * gx + vy * gy + vz * gz
-    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
-           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_i, rho_i, rho_j))
-    if solid_i:
-        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
+    if solid_i:  # the wall's mirrored deviatoric stress (engine.boundaries.walls)
+        inv_j = 1.0 / (rho_j * rho_j)
+        ax, ay, az = _force(m_j, iso, s_i[0] + inv_j * real[SDEV, j], s_i[1] + inv_j * real[SDEV + 1, j],
+                            s_i[2] + inv_j * real[SDEV + 2, j], s_i[3] + inv_j * real[SDEV + 3, j],
+                            s_i[4] + inv_j * real[SDEV + 4, j], s_i[5] + inv_j * real[SDEV + 5, j], gx, gy, gz)
         _add_velocity_gradient(grad_v, m_j / rho_j, vx, vy, vz, gx, gy, gz)
     else:
         ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
@@ -147,17 +142,13 @@ def _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, k):
 
 
 @inline
-def solid_solid(real, ints, i, j, row_i, row_j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i,
+def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j, vdotg, iso, s_i,
                 art_stress, grad_v, sums, porous_i):
     """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
     velocity gradient of the Jaumann rate (eq. 15), the fracture repulsion of eq. 19 between a failed and
     an intact particle, and the rock volume of Bishop's S_r."""
     h = prm.h
-    rho_j, m_j = real[RHO, j], real[MASS, j]
     vol_j = m_j / rho_j
-    vdotg = vx * gx + vy * gy + vz * gz
-    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
-           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j))
     inv_j = 1.0 / (rho_j * rho_j)
     fn = (kernel_value(r / h, prm.kernel, prm.sigma) / prm.w_spacing) ** 4 if prm.w_spacing > 0.0 else 0.0
     ax, ay, az = _force(m_j, iso, _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 0),
@@ -178,12 +169,8 @@ def solid_solid(real, ints, i, j, row_i, row_j, prm, r, r2, dx, dy, dz, gx, gy, 
 
 
 @inline
-def fluid_solid(real, i, j, row_i, row_j, solid_i, prm, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i):
+def fluid_solid(real, j, solid_i, gx, gy, gz, rho_j, m_j, vdotg, iso, s_i):
     """Jet water against rock (either way round): eq. 12 with the solid side's deviatoric stress."""
-    rho_j, m_j = real[RHO, j], real[MASS, j]
-    vdotg = vx * gx + vy * gy + vz * gz
-    iso = (p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j)
-           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, prm.h, row_i, row_j, rho_i, rho_j))
     if solid_i:
         ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
     else:
@@ -195,8 +182,7 @@ def fluid_solid(real, i, j, row_i, row_j, solid_i, prm, r2, dx, dy, dz, gx, gy, 
 
 
 @inline
-def pore_water(real, i, j, row_i, row_j, solid_i, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_i, s_i,
-               sums):
+def pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij, s_i, sums):
     """Pore water against rock, paper 000 eq. 16: the pore-water pressure acts on rock particle i as
     -sum_a m_a p_a / (rho_i rho_a) grad W_ia. That IS the water half of the eq. 12 pair term with
     p_a / rho_a^2 replaced by p_a / (rho_i rho_a), so eq. 16 REPLACES it (no double counting); the rock half
@@ -206,11 +192,8 @@ def pore_water(real, i, j, row_i, row_j, solid_i, prm, r, r2, dx, dy, dz, gx, gy
     count a rock neighbour's mass 2000/1000 times over in the pore water's density, whose eq. 11 update
     (linear, not multiplicative) then reaches zero when fractured rock opens. A rock particle also gathers
     its pore pressure (Shepard mean) and pore-water volume (Bishop's S_r) here."""
-    rho_j, m_j = real[RHO, j], real[MASS, j]
     vol_j = m_j / rho_j
-    vdotg = vx * gx + vy * gy + vz * gz
-    iso = ((p_i + real[PRES, j]) / (rho_i * rho_j)
-           + artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, prm.h, row_i, row_j, rho_i, rho_j))
+    iso = (p_i + real[PRES, j]) / (rho_i * rho_j) + pi_ij
     if solid_i:
         ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
         w_ij = kernel_value(r / prm.h, prm.kernel, prm.sigma) * vol_j

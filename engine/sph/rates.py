@@ -44,6 +44,7 @@ from engine.particles.fields import (
 from engine.sph import pairs
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
+from engine.sph.pair_terms import artificial_viscosity
 
 
 @pair_kernel
@@ -102,21 +103,24 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
             wall_j = ints[KIND, j] == WALL
             cls = pairs.pair_class(classes, ints, i, j, wall_j)
             row_j = row_i if wall_j else table[ints[MAT, j]]
+            rho_j, m_j = real[RHO, j], real[MASS, j]  # walls: set from their extrapolated pressure
+            vdotg = vx * gx + vy * gy + vz * gz
+            pi_ij = artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j)
+            iso = p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j) + pi_ij  # eq. 12's isotropic factor
             if cls == pairs.FLUID_FLUID:
-                share = pairs.fluid_fluid(real, ints, i, j, row_i, row_j, prm, r, r2, f, dx, dy, dz, gx, gy, gz,
-                                          vx, vy, vz, rho_i, p_i)
+                share = pairs.fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
+                                          rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
-                share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy,
-                                   vz, rho_i, p_i, s_i, grad_v)
+                share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, rho_i, rho_j,
+                                   m_j, vdotg, iso, s_i, grad_v)
             elif cls == pairs.SOLID_SOLID:
-                share = pairs.solid_solid(real, ints, i, j, row_i, row_j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx,
-                                          vy, vz, rho_i, p_i, s_i, art_stress, grad_v, sums, porous_i)
+                share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
+                                          vdotg, iso, s_i, art_stress, grad_v, sums, porous_i)
             elif cls == pairs.PORE_WATER_PAIR:
-                share = pairs.pore_water(real, i, j, row_i, row_j, solid_i, prm, r, r2, dx, dy, dz, gx, gy, gz,
-                                         vx, vy, vz, rho_i, p_i, s_i, sums)
+                share = pairs.pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij,
+                                         s_i, sums)
             else:
-                share = pairs.fluid_solid(real, i, j, row_i, row_j, solid_i, prm, r2, dx, dy, dz, gx, gy, gz,
-                                          vx, vy, vz, rho_i, p_i, s_i)
+                share = pairs.fluid_solid(real, j, solid_i, gx, gy, gz, rho_j, m_j, vdotg, iso, s_i)
             ax += share[0]
             ay += share[1]
             az += share[2]
