@@ -5,6 +5,10 @@ Cases
   water column 1.228 x 1.0 x 0.55 m, dx = 0.02 m, h = 1.3 dx, c0 = 10 sqrt(2 g 0.55)), three wall layers,
   about 170,000 particles; also reports the wall time to simulate 0.02 s (time to solution).
 - block_1m: a 100^3 block of water (1,000,000 particles) falling freely.
+- waterjet_3d: water + rock + failure, the 3D quarter-model waterjet of the shipped example
+  waterjet_saturated_3d without its pore water (30 MPa jet, dry Kimachi sandstone, tensile criterion).
+- elastic_block_3d: solid only, two Kimachi sandstone blocks (8 x 8 x 4 mm each, dx = 0.2 mm, 64,000
+  particles) meeting at 2 m/s: every pair is a solid pair (stress, velocity gradient, artificial stress).
 Each case and thread count runs in its own process, so peak memory is per case and the JIT cache is warm
 (a warm-up process compiles first).
 """
@@ -16,7 +20,7 @@ import subprocess
 import sys
 import time
 
-CASES = ("dam_break_3d", "block_1m")
+CASES = ("dam_break_3d", "block_1m", "waterjet_3d", "elastic_block_3d")
 DAM_BREAK_SIMULATED_S = 0.02
 
 
@@ -40,6 +44,23 @@ def case_spec(case: str):
             "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [1.0, 1.0, 1.0],
                         "velocity": [0.0, 0.0, -0.5]}],
             "domain": {"lower": [-0.3, -0.3, -1.0], "upper": [1.3, 1.3, 1.3]}})
+    if case == "waterjet_3d":
+        return parse_spec({
+            "title": "Waterjet on dry Kimachi sandstone, 3D quarter model", "scenario": "waterjet", "dimension": 3,
+            "particle_spacing": 1.0e-4, "end_time": 1.5e-5, "output_interval": 5.0e-6, "nozzle_diameter": 1.0e-3,
+            "driving_pressure": 3.0e7, "standoff": 1.0e-3, "rock_width": 6.0e-3, "rock_depth": 2.5e-3,
+            "rock": "kimachi_sandstone", "absorbing_thickness": 5.0e-4,
+            "failure": {"criterion": "max_principal_stress", "threshold": 3.5e6}})
+    if case == "elastic_block_3d":
+        from engine.spec.presets import preset
+
+        rock = preset("kimachi_sandstone", failure={"criterion": "none"}).model_dump()
+        half = {"material": "rock", "shape": "box"}
+        return parse_spec({
+            "title": "Two elastic blocks meeting at 2 m/s", "dimension": 3, "particle_spacing": 2.0e-4,
+            "end_time": 1.0, "output_interval": 1.0, "gravity": 0.0, "materials": {"rock": rock},
+            "bodies": [{**half, "lower": [-0.004, 0.0, 0.0], "upper": [0.0, 0.008, 0.008], "velocity": [2.0, 0.0, 0.0]},
+                       {**half, "lower": [0.0, 0.0, 0.0], "upper": [0.004, 0.008, 0.008]}]})
     raise ValueError(f"unknown bench case {case!r}; known: {CASES}")
 
 

@@ -35,7 +35,7 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("warmup", help="compile the Numba kernels once (about a minute) so later runs start at once")
     bench = sub.add_parser("bench", help="measure particle-steps per second and memory")
     bench.add_argument("--json", action="store_true", help="one JSON object per case and thread count")
-    bench.add_argument("--case", action="append", help="dam_break_3d and/or block_1m (default both)")
+    bench.add_argument("--case", action="append", help="dam_break_3d, block_1m, waterjet_3d, elastic_block_3d (repeatable; default all)")
     bench.add_argument("--steps", type=int, help="steps per case (default: 0.02 s simulated / 20 steps)")
     bench.add_argument("--threads", type=int, action="append", help="thread counts (default 1 and 2)")
     for name in FORWARDED:

@@ -28,16 +28,17 @@ from engine.sph.neighbours import BLOCK, neighbour_rows
 def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
     """Pressure, deviatoric stress (against solids), viscous velocity, and the density and mass (law of the
     most weighted neighbour) of every wall particle in [0, n)."""
+    any_solid = table[:, IS_SOLID].max() > 0.0  # else no wall carries a deviatoric stress
     for blk in prange((n + BLOCK - 1) // BLOCK):
         ranges = np.empty((2, 25), dtype=np.int64)  # scratch per block, not per particle
         s_sum = np.empty(6)
         for w in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if ints[KIND, w] == WALL:
-                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum)
+                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, any_solid)
 
 
 @inline
-def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum):
+def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, any_solid):
     """One wall particle's pressure, deviatoric stress, viscous velocity, density and mass."""
     xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
     n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
@@ -62,8 +63,9 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum):
             vx += real[VEL, f] * wgt
             vy += real[VEL + 1, f] * wgt
             vz += real[VEL + 2, f] * wgt
-            for k in range(6):  # zero for fluids
-                s_sum[k] += real[SDEV + k, f] * wgt
+            if any_solid and table[ints[MAT, f], IS_SOLID] > 0.0:
+                for k in range(6):
+                    s_sum[k] += real[SDEV + k, f] * wgt
     solid = table[mat, IS_SOLID] > 0.0
     for k in range(6):
         real[SDEV + k, w] = s_sum[k] / w_sum if solid and w_sum > 0.0 else 0.0

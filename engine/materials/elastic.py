@@ -71,6 +71,17 @@ def jaumann_rate(s, grad_v, shear_modulus, out):
 
 
 @inline
+def stress_power(s, grad_v):
+    """Deviatoric stress power s : L = s : D [W/m^3] (s symmetric, so its spin part does no work): with the
+    pressure work of the pair loop it makes the internal energy of a solid its elastic strain energy."""
+    power = 0.0
+    for a in range(3):
+        for b in range(3):
+            power += s[a, b] * grad_v[a, b]
+    return power
+
+
+@inline
 def artificial_stress(sigma, density, epsilon, out6):
     """Monaghan (2000) / Gray et al. (2001) tensile-instability stress R [Pa m^3/kg ... per rho^2].
 

@@ -136,9 +136,10 @@ def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, r
 
 
 @inline
-def _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, k):
-    """Component k of s_i / rho_i^2 + s_j / rho_j^2 + f^4 (R_i + R_j) (Gray et al. 2001 artificial stress)."""
-    return s_i[k] + inv_j * real[SDEV + k, j] + fn * (art_stress[k, i] + art_stress[k, j])
+def _voigt_work(t_xx, t_yy, t_zz, t_xy, t_xz, t_yz, vx, vy, vz, gx, gy, gz):
+    """v . T . grad W for a symmetric tensor T given by its six components."""
+    return (vx * (t_xx * gx + t_xy * gy + t_xz * gz) + vy * (t_xy * gx + t_yy * gy + t_yz * gz)
+            + vz * (t_xz * gx + t_yz * gy + t_zz * gz))
 
 
 @inline
@@ -146,17 +147,22 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
                 art_stress, grad_v, sums, porous_i):
     """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
     velocity gradient of the Jaumann rate (eq. 15), the fracture repulsion of eq. 19 between a failed and
-    an intact particle, and the rock volume of Bishop's S_r."""
+    an intact particle, and the rock volume of Bishop's S_r. The artificial stress f^4 (R_i + R_j) (Gray et
+    al. 2001) acts like a stress, so its work enters the energy rate as the mirror of its force (else it
+    injects energy in tension: +7.5 % of a pulse's energy at each free-end reflection, measured)."""
     h = prm.h
     vol_j = m_j / rho_j
     inv_j = 1.0 / (rho_j * rho_j)
     fn = (kernel_value(r / h, prm.kernel, prm.sigma) / prm.w_spacing) ** 4 if prm.w_spacing > 0.0 else 0.0
-    ax, ay, az = _force(m_j, iso, _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 0),
-                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 1),
-                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 2),
-                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 3),
-                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 4),
-                        _solid_pair_stress(real, art_stress, s_i, inv_j, fn, i, j, 5), gx, gy, gz)
+    a_xx, a_yy, a_zz = (fn * (art_stress[0, i] + art_stress[0, j]), fn * (art_stress[1, i] + art_stress[1, j]),
+                        fn * (art_stress[2, i] + art_stress[2, j]))
+    a_xy, a_xz, a_yz = (fn * (art_stress[3, i] + art_stress[3, j]), fn * (art_stress[4, i] + art_stress[4, j]),
+                        fn * (art_stress[5, i] + art_stress[5, j]))
+    ax, ay, az = _force(m_j, iso, s_i[0] + inv_j * real[SDEV, j] + a_xx, s_i[1] + inv_j * real[SDEV + 1, j] + a_yy,
+                        s_i[2] + inv_j * real[SDEV + 2, j] + a_zz, s_i[3] + inv_j * real[SDEV + 3, j] + a_xy,
+                        s_i[4] + inv_j * real[SDEV + 4, j] + a_xz, s_i[5] + inv_j * real[SDEV + 5, j] + a_yz,
+                        gx, gy, gz)
+    art_work = _voigt_work(a_xx, a_yy, a_zz, a_xy, a_xz, a_yz, vx, vy, vz, gx, gy, gz)
     _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz)
     if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failure.is_failed(ints, i) != failure.is_failed(ints, j):
         push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)
@@ -165,7 +171,7 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
         az += push * dz
     if porous_i:
         sums[SOLID_W] += kernel_value(r / h, prm.kernel, prm.sigma) * vol_j
-    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * (iso * vdotg - art_work), 0.0, 0.0, 0.0
 
 
 @inline

@@ -17,7 +17,7 @@ import numpy as np
 
 from engine._jit import inline, pair_kernel, prange
 from engine.materials import failure
-from engine.materials.elastic import jaumann_rate
+from engine.materials.elastic import jaumann_rate, stress_power
 from engine.materials.table import IS_SOLID, POROSITY, SHEAR
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
@@ -141,6 +141,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[SHEAR], ds)
+        de += stress_power(s_full, grad_v) / rho_i  # the elastic strain energy's deviatoric part
         failed_i = failure.is_failed(ints, i)
         for k in range(6):
             real[DSDEV + k, i] = ds[k] if not failed_i else 0.0

@@ -10,10 +10,10 @@ Gravity is switched on at t = 0 on a stress-free layer, so the layer rings about
 fundamental period T = 4 H / c_P; artificial viscosity damps the ringing (amplitude 87 % of the static
 stress in the first period, 3 % after 24 periods) and the mean over whole periods 24-30 is the static
 field. Every particle row is checked but the top 2.6 dx (the free surface's one-sided kernel).
-Tolerances: the issue's, 2 % on sigma_zz and 5 % on the ratio. Measured: sigma_zz -1.2 % in every row,
-the first row on the wall included; the ratio is nu / (1 - nu) to 0.1 %. A wall that carries only its
+Tolerances: the issue's, 2 % on sigma_zz and 5 % on the ratio. Measured: sigma_zz -1.1 to -1.4 % in every
+row, the first row on the wall included; the ratio is nu / (1 - nu) to 0.1 %. A wall that carries only its
 clipped pressure (the model before) holds the first row at 0.53 of the closed form and the layer settles
-into a row-to-row zig-zag of about +-40 %: both checks fail.
+into a row-to-row zig-zag of about +-40 %: the sigma_zz check fails.
 """
 from __future__ import annotations
 
