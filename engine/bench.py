@@ -98,7 +98,7 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
         case_spec(case)  # validates the name
     subprocess.run([sys.executable, "-c", "from engine.bench import warm_up; warm_up()"], check=True)
     if not as_json:
-        print(f"{'case':<14}{'threads':>8}{'particles':>11}{'steps':>7}{'M p-steps/s':>13}{'M pairs/s':>11}"
+        print(f"{'case':<18}{'threads':>8}{'particles':>11}{'steps':>7}{'M p-steps/s':>13}{'M pairs/s':>11}"
               f"{'peak MB':>9}{'wall s':>8}{'sim s':>9}")
     for case in cases:
         for n_threads in threads:
@@ -112,7 +112,7 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
             if as_json:
                 print(json.dumps(row), flush=True)
             else:
-                print(f"{row['case']:<14}{row['threads']:>8}{row['particles']:>11}{row['steps']:>7}"
+                print(f"{row['case']:<18}{row['threads']:>8}{row['particles']:>11}{row['steps']:>7}"
                       f"{row['particle_steps_per_s'] / 1e6:>13.3f}{row['pair_interactions_per_s'] / 1e6:>11.1f}"
                       f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}", flush=True)
     return 0
