@@ -75,6 +75,12 @@ def _force(m_j, iso, dev_xx, dev_yy, dev_zz, dev_xy, dev_xz, dev_yz, gx, gy, gz)
 
 
 @inline
+def _both(real, s_i, inv_j, j, k):
+    """Component k of s_i / rho_i^2 + s_j / rho_j^2, both deviatoric stresses of a pair (s_i pre-divided)."""
+    return s_i[k] + inv_j * real[SDEV + k, j]
+
+
+@inline
 def _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz):
     """grad_v[a, b] += V_j (v_j - v_i)_a dW/dx_b (v_ij = v_i - v_j given)."""
     grad_v[0, 0] -= vol_j * vx * gx
@@ -121,9 +127,9 @@ def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, r
     h = prm.h
     if solid_i:  # the wall's mirrored deviatoric stress (engine.boundaries.walls)
         inv_j = 1.0 / (rho_j * rho_j)
-        ax, ay, az = _force(m_j, iso, s_i[0] + inv_j * real[SDEV, j], s_i[1] + inv_j * real[SDEV + 1, j],
-                            s_i[2] + inv_j * real[SDEV + 2, j], s_i[3] + inv_j * real[SDEV + 3, j],
-                            s_i[4] + inv_j * real[SDEV + 4, j], s_i[5] + inv_j * real[SDEV + 5, j], gx, gy, gz)
+        ax, ay, az = _force(m_j, iso, _both(real, s_i, inv_j, j, 0), _both(real, s_i, inv_j, j, 1),
+                            _both(real, s_i, inv_j, j, 2), _both(real, s_i, inv_j, j, 3),
+                            _both(real, s_i, inv_j, j, 4), _both(real, s_i, inv_j, j, 5), gx, gy, gz)
         _add_velocity_gradient(grad_v, m_j / rho_j, vx, vy, vz, gx, gy, gz)
     else:
         ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
@@ -158,10 +164,9 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
                         fn * (art_stress[2, i] + art_stress[2, j]))
     a_xy, a_xz, a_yz = (fn * (art_stress[3, i] + art_stress[3, j]), fn * (art_stress[4, i] + art_stress[4, j]),
                         fn * (art_stress[5, i] + art_stress[5, j]))
-    ax, ay, az = _force(m_j, iso, s_i[0] + inv_j * real[SDEV, j] + a_xx, s_i[1] + inv_j * real[SDEV + 1, j] + a_yy,
-                        s_i[2] + inv_j * real[SDEV + 2, j] + a_zz, s_i[3] + inv_j * real[SDEV + 3, j] + a_xy,
-                        s_i[4] + inv_j * real[SDEV + 4, j] + a_xz, s_i[5] + inv_j * real[SDEV + 5, j] + a_yz,
-                        gx, gy, gz)
+    ax, ay, az = _force(m_j, iso, _both(real, s_i, inv_j, j, 0) + a_xx, _both(real, s_i, inv_j, j, 1) + a_yy,
+                        _both(real, s_i, inv_j, j, 2) + a_zz, _both(real, s_i, inv_j, j, 3) + a_xy,
+                        _both(real, s_i, inv_j, j, 4) + a_xz, _both(real, s_i, inv_j, j, 5) + a_yz, gx, gy, gz)
     art_work = _voigt_work(a_xx, a_yy, a_zz, a_xy, a_xz, a_yz, vx, vy, vz, gx, gy, gz)
     _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz)
     if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failure.is_failed(ints, i) != failure.is_failed(ints, j):

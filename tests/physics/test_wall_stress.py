@@ -10,10 +10,11 @@ Gravity is switched on at t = 0 on a stress-free layer, so the layer rings about
 fundamental period T = 4 H / c_P; artificial viscosity damps the ringing (amplitude 87 % of the static
 stress in the first period, 3 % after 24 periods) and the mean over whole periods 24-30 is the static
 field. Every particle row is checked but the top 2.6 dx (the free surface's one-sided kernel).
-Tolerances: the issue's, 2 % on sigma_zz and 5 % on the ratio. Measured: sigma_zz -1.1 to -1.4 % in every
-row, the first row on the wall included; the ratio is nu / (1 - nu) to 0.1 %. A wall that carries only its
-clipped pressure (the model before) holds the first row at 0.53 of the closed form and the layer settles
-into a row-to-row zig-zag of about +-40 %: the sigma_zz check fails.
+Tolerance: the issue's 2 % on sigma_zz. Measured: -1.1 to -1.4 % in every row, the first row on the wall
+included. A wall that carries only its clipped pressure (the model before) holds the first row at 0.53 of
+the closed form and the layer settles into a row-to-row zig-zag of about +-40 %: the check fails. The
+issue's lateral check sigma_xx / sigma_zz = nu / (1 - nu) is not a test here: with a periodic x axis the
+strain is uniaxial by construction, so Hooke's law gives the ratio (0.250 with the old walls too).
 """
 from __future__ import annotations
 
@@ -51,7 +52,7 @@ def settled_layer():
     sim = Simulation(build(spec))
     sim.initialise()
     rows = np.arange(int(round(H / DX)))
-    szz_sum, sxx_sum, samples = np.zeros(rows.size), np.zeros(rows.size), 0
+    szz_sum, samples = np.zeros(rows.size), 0
     sim.advance_to(PERIODS[0] * period)
     for t in np.linspace(PERIODS[0] * period, PERIODS[1] * period, 241)[1:]:
         sim.advance_to(t)
@@ -60,25 +61,16 @@ def settled_layer():
         row = np.clip(np.rint(pos[solid, 2] / DX - 0.5).astype(int), 0, rows.size - 1)
         counts = np.bincount(row, minlength=rows.size)
         szz_sum += np.bincount(row, s[solid, 2] - p[solid], minlength=rows.size) / counts
-        sxx_sum += np.bincount(row, s[solid, 0] - p[solid], minlength=rows.size) / counts
         samples += 1
     z = (rows + 0.5) * DX
-    return rock, z, szz_sum / samples, sxx_sum / samples
+    return rock, z, szz_sum / samples
 
 
 def test_normal_stress_is_lithostatic(settled_layer):
-    rock, z, szz, _ = settled_layer
+    rock, z, szz = settled_layer
     inner = z < H - 2.6 * DX
     expected = -rock.density * G * (H - z[inner])
     error = szz[inner] / expected - 1.0
     print("z [mm]", np.round(1e3 * z[inner], 1), "sigma_zz / closed form - 1 [%]", np.round(100 * error, 2))
     assert np.max(np.abs(error)) <= 0.02
 
-
-def test_lateral_stress_ratio(settled_layer):
-    rock, z, szz, sxx = settled_layer
-    inner = z < H - 2.6 * DX
-    k0 = rock.poisson_ratio / (1.0 - rock.poisson_ratio)
-    ratio = sxx[inner] / szz[inner]
-    print("sigma_xx / sigma_zz", np.round(ratio, 3), "nu / (1 - nu) =", k0)
-    assert np.max(np.abs(ratio / k0 - 1.0)) <= 0.05
