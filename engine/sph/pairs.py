@@ -4,7 +4,8 @@ The class of a pair (i, j), i a dynamic particle, comes from the pair-class matr
 table (fluid or solid on each side) and from two particle attributes: a wall neighbour (kind WALL) and pore
 water (phase PORE_WATER) against rock. Each function returns its pair's share of i's rates,
 (a_x, a_y, a_z, continuity, density diffusion, energy, XSPH_x, XSPH_y, XSPH_z), and adds the velocity
-gradient of solids to `grad_v` and the pore-water and rock kernel sums to `sums` (see engine.sph.rates).
+gradient of solids and its moment matrix to `grad_v` and `moment` (engine.sph.velocity_gradient), and the
+pore-water and rock kernel sums to `sums` (see engine.sph.rates).
 
 Shared by every class, and computed once per pair by the fused loop (engine.sph.rates), which passes it in:
 j's mass and density, v_ij . grad W, the Monaghan artificial viscosity Pi_ij (eqs. 16-18) and the isotropic
@@ -12,6 +13,7 @@ factor iso = p_i / rho_i^2 + p_j / rho_j^2 + Pi_ij of momentum paper 000 eq. 12 
 sigma = -P I + s (eq. 14). iso also sets the energy rate
 0.5 m_j iso v_ij . grad W (pressure and viscous work); continuity eq. 11, sum m_j v_ij . grad W, the form
 that pairs with the sigma / rho^2 momentum so that the pressure work equals the change of EOS energy.
+Water against rock (jet or pore water) uses the volume form of both instead (`fluid_solid`).
 """
 from __future__ import annotations
 
@@ -31,6 +33,7 @@ from engine.particles.fields import (
     VEL,
     WALLCOND,
 )
+from engine.sph import velocity_gradient
 from engine.sph.kernels import kernel_value
 from engine.sph.pair_terms import (
     density_diffusion,
@@ -81,20 +84,6 @@ def _both(real, s_i, inv_j, j, k):
 
 
 @inline
-def _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz):
-    """grad_v[a, b] += V_j (v_j - v_i)_a dW/dx_b (v_ij = v_i - v_j given)."""
-    grad_v[0, 0] -= vol_j * vx * gx
-    grad_v[0, 1] -= vol_j * vx * gy
-    grad_v[0, 2] -= vol_j * vx * gz
-    grad_v[1, 0] -= vol_j * vy * gx
-    grad_v[1, 1] -= vol_j * vy * gy
-    grad_v[1, 2] -= vol_j * vy * gz
-    grad_v[2, 0] -= vol_j * vz * gx
-    grad_v[2, 1] -= vol_j * vz * gy
-    grad_v[2, 2] -= vol_j * vz * gz
-
-
-@inline
 def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso):
     """Water on water: eq. 12 pressure and viscosity, Morris et al. (1997) laminar viscosity (paper 004
     eq. 32); within one fluid, delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic
@@ -118,8 +107,8 @@ def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy,
 
 
 @inline
-def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso, s_i,
-         grad_v):
+def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg,
+         iso, s_i, grad_v, moment):
     """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
     law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
     extrapolated velocity; for a solid, both deviatoric stresses (the wall's mirrors the solid's) and the wall
@@ -130,7 +119,7 @@ def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, r
         ax, ay, az = _force(m_j, iso, _both(real, s_i, inv_j, j, 0), _both(real, s_i, inv_j, j, 1),
                             _both(real, s_i, inv_j, j, 2), _both(real, s_i, inv_j, j, 3),
                             _both(real, s_i, inv_j, j, 4), _both(real, s_i, inv_j, j, 5), gx, gy, gz)
-        _add_velocity_gradient(grad_v, m_j / rho_j, vx, vy, vz, gx, gy, gz)
+        velocity_gradient.add_pair(grad_v, moment, m_j / rho_j, vx, vy, vz, dx, dy, dz, gx, gy, gz)
     else:
         ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
         if row_i[VISC] > 0.0 and ints[WALLCOND, j] != FREE_SLIP:
@@ -150,9 +139,9 @@ def _voigt_work(t_xx, t_yy, t_zz, t_xy, t_xz, t_yz, vx, vy, vz, gx, gy, gz):
 
 @inline
 def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j, vdotg, iso, s_i,
-                art_stress, grad_v, sums, porous_i):
+                art_stress, grad_v, moment, sums, porous_i):
     """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
-    velocity gradient of the Jaumann rate (eq. 15), the fracture repulsion of eq. 19 between a failed and
+    velocity gradient of the Jaumann rate (eq. 15) between intact particles only, the fracture repulsion of eq. 19 between a failed and
     an intact particle, and the rock volume of Bishop's S_r. The artificial stress f^4 (R_i + R_j) (Gray et
     al. 2001) acts like a stress, so its work enters the energy rate as the mirror of its force (else it
     injects energy in tension: +7.5 % of a pulse's energy at each free-end reflection, measured)."""
@@ -168,8 +157,10 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
                         _both(real, s_i, inv_j, j, 2) + a_zz, _both(real, s_i, inv_j, j, 3) + a_xy,
                         _both(real, s_i, inv_j, j, 4) + a_xz, _both(real, s_i, inv_j, j, 5) + a_yz, gx, gy, gz)
     art_work = _voigt_work(a_xx, a_yy, a_zz, a_xy, a_xz, a_yz, vx, vy, vz, gx, gy, gz)
-    _add_velocity_gradient(grad_v, vol_j, vx, vy, vz, gx, gy, gz)
-    if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failure.is_failed(ints, i) != failure.is_failed(ints, j):
+    failed_i, failed_j = failure.is_failed(ints, i), failure.is_failed(ints, j)
+    if not (failed_i or failed_j):  # debris does not shear intact rock (its stress rate reads intact neighbours)
+        velocity_gradient.add_pair(grad_v, moment, vol_j, vx, vy, vz, dx, dy, dz, gx, gy, gz)
+    if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failed_i != failed_j:
         push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)
         ax += push * dx
         ay += push * dy
@@ -180,39 +171,36 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
 
 
 @inline
-def fluid_solid(real, j, solid_i, gx, gy, gz, rho_j, m_j, vdotg, iso, s_i):
-    """Jet water against rock (either way round): eq. 12 with the solid side's deviatoric stress."""
+def fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij, s_i):
+    """Water against rock, either way round (jet water and pore water alike): the Colagrossi & Landrini
+    (2003) pair for unequal densities, momentum -sum_j m_j (sigma_i + sigma_j) / (rho_i rho_j) grad W with
+    continuity rho_i sum_j V_j v_ij . grad W. Across rock (2000-2700 kg/m^3) and water the eq. 11-12 pair
+    (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in the water's density
+    rate and pushes harder from the rock side at equal pressure, so a column at rest does not hold a
+    continuous pressure (measured: a +-90 % row-to-row zig-zag in the rock under a water column); this pair
+    balances equal stresses at equal volumes. For pore water it is paper 000 eq. 16's force,
+    -sum_a m_a p_a / (rho_i rho_a) grad W_ia, with its antisymmetric mirror on the water."""
+    iso = (p_i + real[PRES, j]) / (rho_i * rho_j) + pi_ij
     if solid_i:
-        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
+        scale = rho_i / rho_j  # s_i / rho_i^2 given: s_i / (rho_i rho_j)
+        ax, ay, az = _force(m_j, iso, scale * s_i[0], scale * s_i[1], scale * s_i[2], scale * s_i[3],
+                            scale * s_i[4], scale * s_i[5], gx, gy, gz)
     else:
-        inv_j = 1.0 / (rho_j * rho_j)
+        inv_j = 1.0 / (rho_i * rho_j)
         ax, ay, az = _force(m_j, iso, inv_j * real[SDEV, j], inv_j * real[SDEV + 1, j], inv_j * real[SDEV + 2, j],
                             inv_j * real[SDEV + 3, j], inv_j * real[SDEV + 4, j], inv_j * real[SDEV + 5, j],
                             gx, gy, gz)
-    return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+    return ax, ay, az, rho_i * (m_j / rho_j) * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
 
 
 @inline
 def pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij, s_i, sums):
-    """Pore water against rock, paper 000 eq. 16: the pore-water pressure acts on rock particle i as
-    -sum_a m_a p_a / (rho_i rho_a) grad W_ia. That IS the water half of the eq. 12 pair term with
-    p_a / rho_a^2 replaced by p_a / (rho_i rho_a), so eq. 16 REPLACES it (no double counting); the rock half
-    becomes its mirror p_i / (rho_i rho_a) so the pair force stays antisymmetric (momentum conserved; the
-    Colagrossi & Landrini 2003 form for unequal densities), and the pore water sees the same pair factor.
-    Its continuity partner is Colagrossi & Landrini's rho_i sum V_j v_ij . grad W: eq. 11's m_j form would
-    count a rock neighbour's mass 2000/1000 times over in the pore water's density, whose eq. 11 update
-    (linear, not multiplicative) then reaches zero when fractured rock opens. A rock particle also gathers
-    its pore pressure (Shepard mean) and pore-water volume (Bishop's S_r) here."""
-    vol_j = m_j / rho_j
-    iso = (p_i + real[PRES, j]) / (rho_i * rho_j) + pi_ij
+    """Pore water against rock: the water-rock pair (`fluid_solid`, paper 000 eq. 16), and a rock particle
+    gathers its pore pressure (Shepard mean) and pore-water volume (Bishop's S_r). The volume form of
+    continuity matters most here: eq. 11's m_j form would drive the pore water's density (linear update,
+    not multiplicative) to zero where fractured rock opens."""
     if solid_i:
-        ax, ay, az = _force(m_j, iso, s_i[0], s_i[1], s_i[2], s_i[3], s_i[4], s_i[5], gx, gy, gz)
-        w_ij = kernel_value(r / prm.h, prm.kernel, prm.sigma) * vol_j
+        w_ij = kernel_value(r / prm.h, prm.kernel, prm.sigma) * m_j / rho_j
         sums[PORE_W] += w_ij
         sums[PORE_PW] += w_ij * real[PRES, j]
-    else:
-        inv_j = 1.0 / (rho_j * rho_j)
-        ax, ay, az = _force(m_j, iso, inv_j * real[SDEV, j], inv_j * real[SDEV + 1, j], inv_j * real[SDEV + 2, j],
-                            inv_j * real[SDEV + 3, j], inv_j * real[SDEV + 4, j], inv_j * real[SDEV + 5, j],
-                            gx, gy, gz)
-    return ax, ay, az, rho_i * vol_j * vdotg, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+    return fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij, s_i)

@@ -2,7 +2,8 @@
 
 One fused gather loop over neighbours serves water and solids (paper 000: "the same pairwise sums"): each
 pair is classified (engine.sph.pairs.pair_class) and its class's function returns its share; the loop
-sums them and turns the velocity gradient of solids into the Jaumann stress rate (paper 000 eq. 15). Each
+sums them and turns the velocity gradient of solids, from their intact solid and wall neighbours with the
+kernel-gradient correction where no water touches them (engine.sph.velocity_gradient), into the Jaumann stress rate (paper 000 eq. 15). Each
 rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure, and its
 degree of saturation S_r (pore-water volume fraction over the rock's porosity, at most 1; Bishop 1959) to
 saturation_degree: 1 where the pores are full (bcc), ~0.5 where half of them are (checkered).
@@ -41,7 +42,7 @@ from engine.particles.fields import (
     WALL,
     XSPH,
 )
-from engine.sph import pairs
+from engine.sph import pairs, velocity_gradient
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
 from engine.sph.pair_terms import artificial_viscosity
@@ -57,6 +58,7 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
         ranges = np.empty((2, 25), dtype=np.int64)
         s_i = np.empty(6)
         grad_v = np.empty((3, 3))
+        moment = np.empty((3, 3))
         s_full = np.empty((3, 3))
         ds = np.empty(6)
         sums = np.empty(3)
@@ -65,13 +67,13 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
             if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
                 continue
             block_pairs += _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v,
-                                     s_full, ds, sums)
+                                     moment, s_full, ds, sums)
         pairs_total += block_pairs
     return pairs_total
 
 
 @inline
-def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, s_full, ds, sums):
+def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, s_full, ds, sums):
     h = prm.h
     row_i = table[ints[MAT, i]]
     solid_i = row_i[IS_SOLID] > 0.0
@@ -83,11 +85,13 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     ax, ay, az = 0.0, 0.0, -prm.gravity
     div = drho = de = sx = sy = sz = 0.0
     grad_v[:, :] = 0.0
+    moment[:, :] = 0.0
     porous_i = solid_i and row_i[POROSITY] > 0.0
     # pore-water sums (V_a W_ia, V_a p_a W_ia) and the rock volume S_r is measured in (V_j W_ij, i included)
     sums[pairs.PORE_W] = sums[pairs.PORE_PW] = 0.0
     sums[pairs.SOLID_W] = kernel_value(0.0, prm.kernel, prm.sigma) * real[MASS, i] / rho_i if porous_i else 0.0
     n_pairs = 0
+    wetted = False  # a water neighbour (jet or pore water): the stress rate then takes the raw gradient
     n_ranges = neighbour_rows(xi, yi, zi, grid, prm.support, ranges)
     for rr in range(n_ranges):
         for j in range(ranges[0, rr], ranges[1, rr]):
@@ -111,16 +115,18 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
                 share = pairs.fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
                                           rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
-                share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, gx, gy, gz, vx, vy, vz, rho_i, rho_j,
-                                   m_j, vdotg, iso, s_i, grad_v)
+                share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
+                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
-                                          vdotg, iso, s_i, art_stress, grad_v, sums, porous_i)
+                                          vdotg, iso, s_i, art_stress, grad_v, moment, sums, porous_i)
             elif cls == pairs.PORE_WATER_PAIR:
+                wetted = True
                 share = pairs.pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij,
                                          s_i, sums)
             else:
-                share = pairs.fluid_solid(real, j, solid_i, gx, gy, gz, rho_j, m_j, vdotg, iso, s_i)
+                wetted = True
+                share = pairs.fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij, s_i)
             ax += share[0]
             ay += share[1]
             az += share[2]
@@ -139,6 +145,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         pore_w = sums[pairs.PORE_W]
         real[PPORE, i] = sums[pairs.PORE_PW] / pore_w if pore_w > 0.0 else 0.0
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
+        if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
+            velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[SHEAR], ds)
         de += stress_power(s_full, grad_v) / rho_i  # the elastic strain energy's deviatoric part

@@ -43,8 +43,9 @@ def test_outputs_are_complete(base, tmp_path_factory):
     # 2D: the removed top-layer width spans at most the axis to the farthest removed top cell (to rounding)
     assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)
     # water hammer of physical water (c_w = 1480 m/s): rho_w c_w v = 363 MPa. Each series reaches at least the
-    # stagnation pressure and stays under 1.5 x that: the mixed probe (measured 291 MPa), the water's
-    # stagnation-point pressure (401 MPa); the rock under it is compressed (sigma_zz < 0; measured -270 MPa)
+    # stagnation pressure and stays under 1.5 x that: the mixed probe (measured 306 MPa), the water's
+    # stagnation-point pressure (265 MPa; 401 MPa before water-rock pairs took the volume form); the rock under
+    # it is compressed (sigma_zz < 0; measured -329 MPa)
     hammer = 1000 * 1480 * 244.9
     water, szz = base["peak_impact_water_pressure_pa"], base["min_impact_rock_sigma_zz_pa"]
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.5 * hammer
@@ -53,7 +54,7 @@ def test_outputs_are_complete(base, tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
-                   "0.31 (accumulated strain 0.06) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
+                   "0.21 (accumulated strain 0.06; 0.31 before the volume-form water-rock pairs) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
                    "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
                    "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
                    "(600 of 1200 rock particles, the crater reaches the bottom: wall_steepness 1.0), "
@@ -71,8 +72,8 @@ def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
 def test_repulsion_ejects_fractured_particles(base, tmp_path_factory):
     """Paper 000 §4.1: with eq. 19 off, fewer fractured particles leave their sites (removed count).
 
-    Measured: 50 removed with D = v^2, 47 without (15 us; the same with and without the non-reflecting
-    layers): ordered as the paper says, small margin."""
+    Measured: 50 removed with D = v^2, 41 without (15 us, with the non-reflecting layers; 50 vs 47 before
+    water-rock pairs took the volume form): ordered as the paper says."""
     off = _run(tmp_path_factory, "norepulsion", repulsion_strength=0.0)
     assert base["removed_particles"] > off["removed_particles"], (base, off)
 
@@ -92,8 +93,8 @@ def test_spec_validation():
 
 
 def test_faster_jet_digs_deeper(base, tmp_path_factory):
-    """150 m/s (11 MPa stagnation) against 244.9 m/s: measured 0 vs 0.8 mm depth at 15 us (0 vs 0.5 mm
-    with bare walls, no layers)."""
+    """150 m/s (11 MPa stagnation) against 244.9 m/s: measured 0 vs 0.6 mm depth at 15 us (0 vs 0.8 mm
+    with the mass-form water-rock pairs before)."""
     slow = _run(tmp_path_factory, "slow", driving_pressure=None, jet_velocity=150.0)
     assert base["crater_depth_m"] > slow["crater_depth_m"], (base, slow)
 

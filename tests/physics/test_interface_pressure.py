@@ -1,0 +1,84 @@
+"""A water column at rest on rock holds a continuous normal stress across the interface (issue 13 item 6).
+
+Water (physical c0 = 1480 m/s), 20 dx deep, on an elastic Kimachi layer (paper 000 Table 1, 2000 kg/m^3),
+10 dx thick, on a floor of wall particles; x periodic (uniaxial strain), dx = 1 mm. Statics: p = rho_w g
+(H_top - z) in the water and sigma_zz = -rho_w g H_w - rho_r g (z_i - z) in the rock, continuous at the
+interface z_i. Gravity acts from t = 0 on hydrostatic water and unstressed rock; the ringing (water column
+period T = 4 H_w / c_w) is damped by artificial viscosity and the field is the mean over periods 20-26.
+Water and rock pairs use the Colagrossi & Landrini (2003) volume form (engine.sph.pairs.fluid_solid).
+Tolerances: every water row (but the top 2.6 dx, the free surface's one-sided kernel) within the issue's
+2 % of hydrostatic; the two sides' linear fits meet at the interface within 2 %; every rock row within
+10 %. Measured: water rows within 0.51 %, interface jump -1.3 %, rock rows within 4.8 % (an odd-even
+residual at its top rows). The mass form of eq. 11-12 across the density ratio 2 (the pair before):
+water rows off by 5.6 % next to the rock and a row-to-row zig-zag of +-101 % in the rock: it fails.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from engine.integrate.simulation import Simulation
+from engine.particles.fields import DYNAMIC
+from engine.scenarios import build
+from engine.spec.models import BoxBody, CustomSpec, PeriodicAxis, WallBox
+from engine.spec.presets import preset
+
+pytestmark = pytest.mark.slow  # physics validation: seconds (still run in CI)
+
+DX = 1.0e-3  # [m]
+ROCK_ROWS, WATER_ROWS = 10, 20
+WIDTH = 12 * DX  # periodic width [m]: more than two kernel supports
+G = 9.81
+C_WATER = 1480.0  # [m/s]
+PERIODS = (20, 26)  # averaging window [T]
+
+
+@pytest.fixture(scope="module")
+def column():
+    rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    water = preset("water", sound_speed=C_WATER)
+    z_i, top = ROCK_ROWS * DX, (ROCK_ROWS + WATER_ROWS) * DX
+    spec = CustomSpec(
+        dimension=2, particle_spacing=DX, gravity=G, materials={"rock": rock, "water": water},
+        bodies=[BoxBody(material="rock", lower=(0.0, 0.0), upper=(WIDTH, z_i)),
+                BoxBody(material="water", lower=(0.0, z_i), upper=(WIDTH, top))],
+        walls=[WallBox(lower=(0.0, -3 * DX), upper=(WIDTH, 0.0))],
+        periodic=[PeriodicAxis(axis="x", lower=0.0, upper=WIDTH)], end_time=1.0, output_interval=1.0)
+    period = 4.0 * (top - z_i) / C_WATER
+    sim = Simulation(build(spec))
+    sim.initialise()
+    n_rows = ROCK_ROWS + WATER_ROWS
+    normal, samples = np.zeros(n_rows), 0
+    sim.advance_to(PERIODS[0] * period)
+    for t in np.linspace(PERIODS[0] * period, PERIODS[1] * period, 121)[1:]:
+        sim.advance_to(t)
+        dyn = sim.field("kind") == DYNAMIC
+        pos, s, p = sim.field("position")[dyn], sim.field("deviatoric_stress")[dyn], sim.field("pressure")[dyn]
+        row = np.clip(np.rint(pos[:, 2] / DX - 0.5).astype(int), 0, n_rows - 1)
+        normal += np.bincount(row, p - s[:, 2], minlength=n_rows) / np.bincount(row, minlength=n_rows)
+        samples += 1
+    z = (np.arange(n_rows) + 0.5) * DX
+    expected = np.where(z > z_i, water.density * G * (top - z),
+                        water.density * G * (top - z_i) + rock.density * G * (z_i - z))
+    return z, z_i, top, normal / samples, expected
+
+
+def test_water_is_hydrostatic_down_to_the_rock(column):
+    z, z_i, top, normal, expected = column
+    rows = (z > z_i) & (z < top - 2.6 * DX)
+    error = normal[rows] / expected[rows] - 1.0
+    print("water rows: compression / hydrostatic - 1 [%]", np.round(100 * error, 2))
+    assert np.max(np.abs(error)) <= 0.02
+
+
+def test_normal_stress_is_continuous_across_the_interface(column):
+    z, z_i, top, normal, expected = column
+    water = (z > z_i) & (z < top - 2.6 * DX)
+    rock = z < z_i
+    at_interface = [np.polyval(np.polyfit(z[side], normal[side], 1), z_i) for side in (water, rock)]
+    jump = at_interface[1] / at_interface[0] - 1.0
+    rock_error = normal[rock] / expected[rock] - 1.0
+    print(f"interface: water {at_interface[0]:.1f} Pa, rock {at_interface[1]:.1f} Pa, jump {100 * jump:.2f} %;"
+          f" rock rows / closed form - 1 [%] {np.round(100 * rock_error, 2)}")
+    assert abs(jump) <= 0.02
+    assert np.max(np.abs(rock_error)) <= 0.10
