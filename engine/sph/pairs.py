@@ -177,7 +177,8 @@ def fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_
     continuity rho_i sum_j V_j v_ij . grad W. Across rock (2000-2700 kg/m^3) and water the eq. 11-12 pair
     (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in the water's density
     rate and pushes harder from the rock side at equal pressure, so a column at rest does not hold a
-    continuous pressure (measured: a +-90 % row-to-row zig-zag in the rock under a water column); this pair
+    continuous pressure (measured: a +-101 % row-to-row zig-zag in the rock under a water column at rest,
+    tests/physics/test_interface_pressure.py); this pair
     balances equal stresses at equal volumes. For pore water it is paper 000 eq. 16's force,
     -sum_a m_a p_a / (rho_i rho_a) grad W_ia, with its antisymmetric mirror on the water."""
     iso = (p_i + real[PRES, j]) / (rho_i * rho_j) + pi_ij
