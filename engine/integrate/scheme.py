@@ -47,7 +47,7 @@ def update_pressure_pointwise(real, ints, n, table, art_stress):
         solid = row[IS_SOLID] > 0.0
         failed = solid and failure.is_failed(ints, i)
         if failed:
-            p = failure.relieve(real, i, p)
+            p = failure.relieve(real, i, p, row)
         real[PRES, i] = p
         real[CSOUND, i] = c
         art_stress[:, i] = 0.0

@@ -7,9 +7,10 @@ import math
 import numpy as np
 
 from engine._jit import inline
-from engine.materials import failure
+from engine.materials import drucker_prager, failure
 from engine.materials.table import (
     ART_STRESS,
+    DEBRIS_CONE,
     FAILURE,
     FAILURE_THRESHOLD,
     IS_SOLID,
@@ -28,11 +29,12 @@ BULK = LAW  # bulk modulus K [Pa]
 
 
 def parameters(spec: ElasticMaterial, reference_velocity: float) -> dict[int, float]:
-    """Law columns: moduli, P-wave speed, artificial stress and the failure criterion."""
+    """Law columns: moduli, P-wave speed, artificial stress, the failure criterion and the debris cone."""
     k, g = spec.bulk_modulus, spec.shear_modulus
     return {SOUND: math.sqrt((k + 4.0 * g / 3.0) / spec.density), BULK: k, SHEAR: g, IS_SOLID: 1.0,
             ART_STRESS: spec.artificial_stress, FAILURE: failure.CRITERIA[spec.failure.criterion],
-            FAILURE_THRESHOLD: spec.failure.threshold, MIN_PRESSURE: -math.inf}
+            FAILURE_THRESHOLD: spec.failure.threshold, MIN_PRESSURE: -math.inf,
+            DEBRIS_CONE: drucker_prager.cone_slope(spec.failure.debris_friction_angle)}
 
 
 @inline

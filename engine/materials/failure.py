@@ -22,8 +22,13 @@ particle does (paper 000 §3.3; paper 003 §3.1).
 The strain and travel criteria are kinematic: the pore pressure reaches them through the eq. 16 force in
 the rock momentum equation (engine.sph.rates). Every intact solid's largest principal effective stress is
 stored in the field effective_principal_stress (written to result.h5).
-A failed particle (field `failed`, read by the pair loop and the crater analysis) keeps its mass, carries
-no deviatoric stress and no tension (`relieve`), and its failure time is recorded; failure is irreversible.
+A failed particle (field `failed`, read by the pair loop and the crater analysis) keeps its mass and is
+debris: a cohesionless frictional material (`relieve`). It carries no tension, and its deviatoric stress,
+integrated from its velocity gradient against every solid and wall neighbour (failed and intact: debris
+rubs on debris and on intact rock), is held on the Drucker–Prager cone of its friction angle
+(engine.materials.drucker_prager; the material's failure.debris_friction_angle), so its shear strength is
+Coulomb's: proportional to its pressure. A friction angle of 0 is the frictionless fluid of paper 000.
+Its failure time is recorded; failure is irreversible.
 """
 from __future__ import annotations
 
@@ -32,7 +37,8 @@ import math
 import numpy as np
 
 from engine._jit import inline
-from engine.materials.table import FAILURE, FAILURE_THRESHOLD, SHEAR
+from engine.materials import drucker_prager
+from engine.materials.table import DEBRIS_CONE, FAILURE, FAILURE_THRESHOLD, SHEAR
 from engine.materials.tensor import full_tensor, symmetric_eigen
 from engine.particles.fields import FAILED, POS, POS0, PPORE, PRES, SATDEG, SDEV, SEFF, STRAIN, TFAIL
 
@@ -104,14 +110,15 @@ def is_failed(ints, i):
 
 @inline
 def fail(real, ints, i, time):
-    """Flag particle i failed at `time` [s] and drop its deviatoric stress."""
+    """Flag particle i failed at `time` [s]; its stress goes onto the debris cone at the next pressure pass."""
     ints[FAILED, i] = 1
     real[TFAIL, i] = time
-    real[SDEV:SDEV + 6, i] = 0.0
 
 
 @inline
-def relieve(real, i, p):
-    """What a failed solid carries: pressure p [Pa] without tension and no deviatoric stress."""
-    real[SDEV:SDEV + 6, i] = 0.0
-    return max(p, 0.0)
+def relieve(real, i, p, row):
+    """What a failed solid carries: pressure p [Pa] without tension, returned, and its deviatoric stress
+    brought onto the cohesionless Drucker–Prager cone at that pressure (row: its material's table row)."""
+    p = max(p, 0.0)
+    drucker_prager.return_to_cone(real, i, row[DEBRIS_CONE], p)
+    return p

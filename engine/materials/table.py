@@ -23,7 +23,8 @@ FAILURE = 9  # engine.materials.failure criterion code
 FAILURE_THRESHOLD = 10  # critical strain [-], travel distance [m] or tensile strength [Pa]
 POROSITY = 11  # pore volume fraction n of a saturated solid [-] (0: dry), set by the scenario that adds pore water
 MIN_PRESSURE = 12  # pressure floor [Pa]: a fluid's cavitation pressure; -inf for solids (tension carried)
-LAW = 13  # first column of the law's own parameter block
+DEBRIS_CONE = 13  # Drucker-Prager cone slope alpha [-] of a solid once failed (engine.materials.drucker_prager)
+LAW = 14  # first column of the law's own parameter block
 LAW_WIDTH = 8
 N_COLUMNS = LAW + LAW_WIDTH
 

@@ -59,14 +59,16 @@ class MieGruneisenWater(WaterBase):
                                      "(Table 2: 1.397).")
 
 
+DEBRIS_FRICTION_ANGLE = 0.0  # [deg] flooded debris (see FailureSpec.debris_friction_angle); dry rock 25-35 deg
 MAX_ELASTIC_STRAIN = 0.05  # current equivalent strain sigma_vM / 3G = 0.05 means sigma_vM = 0.06 E (nu 0.25) [-]
 
 
 class FailureSpec(Frozen):
     """Failure criterion of a rock material (paper 000 §3.3; paper 003 §3.1), checked after every step.
 
-    A failed particle keeps its mass, loses its deviatoric stress and its tensile strength (pressure
-    clipped at 0) and is flagged; failure is irreversible.
+    A failed particle keeps its mass, loses its tensile strength (pressure clipped at 0) and is flagged;
+    failure is irreversible. It is then cohesionless debris with Coulomb friction: its shear stress is held
+    on the Drucker–Prager cone of debris_friction_angle (paper 004 eqs. 13, 16 with c = 0).
     """
 
     criterion: Literal["none", "critical_strain", "accumulated_strain", "travel_distance",
@@ -78,6 +80,15 @@ class FailureSpec(Frozen):
         "largest principal effective stress (tension positive) >= threshold = tensile strength [Pa]; 'none'.")
     threshold: float = Field(0.0, ge=0, description="Critical strain [-], critical travel distance [m] or "
                              "tensile strength [Pa], by criterion; must be > 0 unless criterion is 'none'.")
+    debris_friction_angle: float = Field(
+        DEBRIS_FRICTION_ANGLE, ge=0, lt=90, description="Coulomb friction angle phi of failed rock against "
+        "failed and intact rock [deg]: its shear strength at pressure P is held on the cohesionless "
+        "Drucker-Prager cone sqrt(J2) <= 3 P tan(phi) / sqrt(9 + 12 tan^2 phi) (paper 004 eqs. 13, 16). "
+        "Default 0, paper 000's frictionless debris: under a jet the fractures fill with jet water, which "
+        "carries the pressure (Terzaghi: the effective stress, and with it the friction, is about 0); the "
+        "engine does not give the jet water's pressure to the debris as a pore pressure, so a dry angle there "
+        "locks the debris under the stagnation pressure. Dry broken rock: 25-35 deg, the basic friction "
+        "angle of dry rock surfaces (Barton & Choubey 1977; flag L, literature value to verify).")
 
     @model_validator(mode="after")
     def _check(self) -> "FailureSpec":

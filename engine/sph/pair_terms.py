@@ -21,6 +21,17 @@ def artificial_viscosity(vr, r2, h, row_i, row_j, rho_i, rho_j):
 
 
 @inline
+def compression_fraction(grad_v, c, h):
+    """Balsara (1995) switch |div v| / (|div v| + |curl v| + 1e-4 c / h) [-] from grad_v[a, b] = dv_a/dx_b, sound
+    speed c [m/s] and smoothing length h [m]: about 1 in a compression, about 0 in a shear flow, so the
+    artificial viscosity it scales damps shocks but does not act as a shear viscosity (a drag) on sliding."""
+    div = abs(grad_v[0, 0] + grad_v[1, 1] + grad_v[2, 2])
+    curl = ((grad_v[2, 1] - grad_v[1, 2]) ** 2 + (grad_v[0, 2] - grad_v[2, 0]) ** 2
+            + (grad_v[1, 0] - grad_v[0, 1]) ** 2) ** 0.5
+    return div / (div + curl + 1.0e-4 * c / h)
+
+
+@inline
 def laminar_viscosity(f, r2, h, m_j, mu_i, mu_j, rho_i, rho_j):
     """Morris, Fox & Zhu (1997) factor of v_ij in dv_i/dt (paper 004 eq. 32) [1/s]; f = (dW/dr) / r."""
     return m_j * (mu_i + mu_j) / (rho_i * rho_j) * f * r2 / (r2 + 0.01 * h * h)

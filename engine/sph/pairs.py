@@ -23,6 +23,7 @@ from engine._jit import inline
 from engine.materials import failure
 from engine.materials.table import IS_SOLID, RHO0, SOUND, VISC
 from engine.particles.fields import (
+    COMPRESSION,
     FREE_SLIP,
     MAT,
     PHASE,
@@ -67,6 +68,24 @@ def pair_class(classes, ints, i, j, wall_j):
     if (cls == SOLID_FLUID and ints[PHASE, j] == PORE_WATER) or (cls == FLUID_SOLID and ints[PHASE, i] == PORE_WATER):
         return PORE_WATER_PAIR
     return cls
+
+
+@inline
+def debris_viscosity_scale(real, ints, i, j, wall_j):
+    """Factor of the artificial viscosity in a pair of solid i with a solid or wall j: between two debris
+    (failed) particles the mean of their Balsara compression fractions, between debris and a wall the
+    debris's (engine.sph.pair_terms.compression_fraction); else 1 (paper 000 §2.4). Unswitched, the
+    viscosity acts on debris sliding past a lattice as a drag that does not depend on its friction: a
+    frictionless debris slab sliding on a wall at 0.05 m/s lost 3.4 m/s^2 (tests/physics/test_debris_friction.py).
+    Not switched against intact rock: there, debris sliding over a lattice without it went unstable (the same
+    test's intact-rock case), so that contact keeps the drag."""
+    if not failure.is_failed(ints, i):
+        return 1.0
+    if wall_j:
+        return real[COMPRESSION, i]
+    if failure.is_failed(ints, j):
+        return 0.5 * (real[COMPRESSION, i] + real[COMPRESSION, j])
+    return 1.0
 
 
 @inline
@@ -141,7 +160,8 @@ def _voigt_work(t_xx, t_yy, t_zz, t_xy, t_xz, t_yz, vx, vy, vz, gx, gy, gz):
 def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j, vdotg, iso, s_i,
                 art_stress, grad_v, moment, sums, porous_i):
     """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
-    velocity gradient of the Jaumann rate (eq. 15) between intact particles only, the fracture repulsion of eq. 19 between a failed and
+    velocity gradient of the Jaumann rate (eq. 15): an intact particle's from intact neighbours only, a failed
+    one's from every solid neighbour (engine.materials.failure: debris friction), the fracture repulsion of eq. 19 between a failed and
     an intact particle, and the rock volume of Bishop's S_r. The artificial stress f^4 (R_i + R_j) (Gray et
     al. 2001) acts like a stress, so its work enters the energy rate as the mirror of its force (else it
     injects energy in tension: +7.5 % of a pulse's energy at each free-end reflection, measured)."""
@@ -158,7 +178,7 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
                         _both(real, s_i, inv_j, j, 4) + a_xz, _both(real, s_i, inv_j, j, 5) + a_yz, gx, gy, gz)
     art_work = _voigt_work(a_xx, a_yy, a_zz, a_xy, a_xz, a_yz, vx, vy, vz, gx, gy, gz)
     failed_i, failed_j = failure.is_failed(ints, i), failure.is_failed(ints, j)
-    if not (failed_i or failed_j):  # debris does not shear intact rock (its stress rate reads intact neighbours)
+    if failed_i or not failed_j:  # debris does not shear intact rock; debris is sheared by all (its friction)
         velocity_gradient.add_pair(grad_v, moment, vol_j, vx, vy, vz, dx, dy, dz, gx, gy, gz)
     if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failed_i != failed_j:
         push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)

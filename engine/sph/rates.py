@@ -2,8 +2,9 @@
 
 One fused gather loop over neighbours serves water and solids (paper 000: "the same pairwise sums"): each
 pair is classified (engine.sph.pairs.pair_class) and its class's function returns its share; the loop
-sums them and turns the velocity gradient of solids, from their intact solid and wall neighbours with the
-kernel-gradient correction where no water touches them (engine.sph.velocity_gradient), into the Jaumann stress rate (paper 000 eq. 15). Each
+sums them and turns the velocity gradient of solids (an intact one's from its intact solid and wall
+neighbours, a failed one's from every solid and wall neighbour), with the kernel-gradient correction where
+no water touches them (engine.sph.velocity_gradient), into the Jaumann stress rate (paper 000 eq. 15). Each
 rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure, and its
 degree of saturation S_r (pore-water volume fraction over the rock's porosity, at most 1; Bishop 1959) to
 saturation_degree: 1 where the pores are full (bcc), ~0.5 where half of them are (checkered).
@@ -17,12 +18,12 @@ import math
 import numpy as np
 
 from engine._jit import inline, pair_kernel, prange
-from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
-from engine.materials.table import IS_SOLID, POROSITY, SHEAR
+from engine.materials.table import IS_SOLID, POROSITY, SHEAR, SOUND
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
+    COMPRESSION,
     DENERGY,
     DRHO,
     DSDEV,
@@ -45,7 +46,7 @@ from engine.particles.fields import (
 from engine.sph import pairs, velocity_gradient
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
-from engine.sph.pair_terms import artificial_viscosity
+from engine.sph.pair_terms import artificial_viscosity, compression_fraction
 
 
 @pair_kernel
@@ -110,6 +111,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
             rho_j, m_j = real[RHO, j], real[MASS, j]  # walls: set from their extrapolated pressure
             vdotg = vx * gx + vy * gy + vz * gz
             pi_ij = artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j)
+            if pi_ij != 0.0 and solid_i and (cls == pairs.SOLID_SOLID or cls == pairs.WALL_PAIR):
+                pi_ij *= pairs.debris_viscosity_scale(real, ints, i, j, wall_j)
             iso = p_i / (rho_i * rho_i) + real[PRES, j] / (rho_j * rho_j) + pi_ij  # eq. 12's isotropic factor
             if cls == pairs.FLUID_FLUID:
                 share = pairs.fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
@@ -147,11 +150,11 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below
+        real[COMPRESSION, i] = compression_fraction(grad_v, row_i[SOUND], h)
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[SHEAR], ds)
         de += stress_power(s_full, grad_v) / rho_i  # the elastic strain energy's deviatoric part
-        failed_i = failure.is_failed(ints, i)
-        for k in range(6):
-            real[DSDEV + k, i] = ds[k] if not failed_i else 0.0
+        for k in range(6):  # a failed particle's too: engine.materials.failure.relieve keeps it on its cone
+            real[DSDEV + k, i] = ds[k]
     real[DENERGY, i] = de
     return n_pairs

@@ -1,8 +1,8 @@
 """The failure criteria (paper 000 §3.3; paper 003 §3.1) on hand-made particle states.
 
 Each case sets one particle just below and one just above the threshold (exact comparisons: the
-criteria are `value >= threshold`), then checks the flag, the failure time, the dropped deviatoric
-stress and that a failed particle stays failed.
+criteria are `value >= threshold`), then checks the flag, the failure time and that a failed particle
+stays failed; and what debris carries (`relieve`): no tension, shear on its Drucker–Prager cone.
 """
 from __future__ import annotations
 
@@ -15,6 +15,7 @@ from pydantic import ValidationError
 from engine.materials.build import build_material_table
 from engine.materials.failure import CRITERIA
 from engine.materials.table import FAILURE, FAILURE_THRESHOLD
+from engine.integrate.scheme import update_pressure_pointwise
 from engine.materials.update import update_material_state_pointwise
 from engine.particles.fields import DYNAMIC, WALL
 from engine.particles.particle_set import allocate, field_view, set_field
@@ -93,8 +94,6 @@ def test_accumulated_strain():
     assert list(_failed(real, ints)) == [0, 1]
     assert field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
     assert field_view(real, ints, "failure_time", 2)[0] == -1.0
-    assert np.all(field_view(real, ints, "deviatoric_stress", 2)[1] == 0.0)
-    assert np.all(field_view(real, ints, "deviatoric_stress", 2)[0] == 1.0e6)
     set_field(real, ints, "strain", np.array([0.0, 0.0]))  # irreversible: no healing, time kept
     assert _update(real, ints, 2, _table("accumulated_strain", 0.004), 9.0) == 0
     assert list(_failed(real, ints)) == [0, 1] and field_view(real, ints, "failure_time", 2)[1] == 1.5e-6
@@ -146,3 +145,42 @@ def test_failure_spec_validation():
     with pytest.raises(ValidationError, match="accumulated_strain"):  # a pre-issue-13 running-total threshold
         FailureSpec(criterion="critical_strain", threshold=0.06)
     assert FailureSpec(criterion="accumulated_strain", threshold=0.06).threshold == 0.06
+
+
+def _relieved(friction_angle: float, pressure: float, sdev: np.ndarray):
+    """A failed Kimachi particle at `pressure` [Pa] with deviatoric stress `sdev` after the pressure pass."""
+    rock = preset("kimachi_sandstone", failure={"criterion": "travel_distance", "threshold": 1.0e-4,
+                                                "debris_friction_angle": friction_angle})
+    table = build_material_table({"rock": rock}, 1.0).table
+    real, ints = allocate(1)
+    set_field(real, ints, "kind", np.array([DYNAMIC]))
+    set_field(real, ints, "failed", np.array([1]))
+    set_field(real, ints, "density", np.array([rock.density * (1.0 + pressure / rock.bulk_modulus)]))
+    set_field(real, ints, "deviatoric_stress", sdev[None, :])
+    update_pressure_pointwise(real, ints, 1, table, np.zeros((6, 1)))
+    return field_view(real, ints, "pressure", 1)[0], field_view(real, ints, "deviatoric_stress", 1)[0]
+
+
+def _root_j2(s):
+    return math.sqrt(0.5 * (s[0] ** 2 + s[1] ** 2 + s[2] ** 2) + s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
+
+
+def test_debris_holds_shear_on_its_drucker_prager_cone():
+    """Paper 004 eqs. 13, 16 with c = 0: sqrt(J2) <= 3 alpha P, alpha = tan(phi) / sqrt(9 + 12 tan^2 phi)
+    (0.1601 at 30 deg); the return scales s (zero dilatancy), so its direction is kept; exact to 1e-12."""
+    alpha = math.tan(math.radians(30.0)) / math.sqrt(9.0 + 12.0 * math.tan(math.radians(30.0)) ** 2)
+    above = np.array([2.0e6, -1.0e6, -1.0e6, 0.5e6, 3.0e6, 0.0])
+    p, s = _relieved(30.0, 5.0e6, above)
+    assert p == pytest.approx(5.0e6, rel=1e-12)
+    assert _root_j2(s) == pytest.approx(3.0 * alpha * 5.0e6, rel=1e-12)
+    assert np.allclose(s / _root_j2(s), above / _root_j2(above), rtol=1e-12)
+    inside = above * 1.0e-2  # sqrt(J2) 36 kPa, inside the cone at 5 MPa: kept as it is
+    assert np.array_equal(_relieved(30.0, 5.0e6, inside)[1], inside)
+
+
+def test_debris_carries_no_tension_and_no_shear_without_friction():
+    shear = np.array([0.0, 0.0, 0.0, 0.0, 3.0e6, 0.0])
+    p, s = _relieved(30.0, -2.0e6, shear)  # in tension: pressure clipped at 0, so no shear either
+    assert p == 0.0 and np.all(s == 0.0)
+    p, s = _relieved(0.0, 5.0e6, shear)  # frictionless (paper 000): a fluid
+    assert p == pytest.approx(5.0e6, rel=1e-12) and np.all(s == 0.0)
