@@ -36,6 +36,9 @@ def test_units_show_readable_numbers_and_the_form_sends_si(page):
     page.shot("units")
 
 
+PRESET_DEBRIS = {"debris_friction_angle": 0}  # the preset's failure group also fills its debris friction [deg]
+
+
 def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(page):
     form = open_form(page, scenario="waterjet")
     group = form.locator("fieldset[data-path='failure']")
@@ -46,18 +49,18 @@ def test_ticking_failure_fills_the_presets_criterion_with_the_criterions_unit(pa
     threshold = form.locator("[data-path='failure.threshold']")
     assert (criterion.input_value(), threshold.input_value()) == ("accumulated_strain", "0.06")  # the preset's
     assert form.locator("select[data-unit-for='failure.threshold']").count() == 0  # a strain has no unit
-    assert form_spec(page)["failure"] == {"criterion": "accumulated_strain", "threshold": 0.06}
+    assert form_spec(page)["failure"] == {"criterion": "accumulated_strain", "threshold": 0.06, **PRESET_DEBRIS}
     # the threshold's unit follows the criterion; a value of another quantity is cleared, not converted
     criterion.select_option("max_principal_stress")
     assert unit_of(form, "failure.threshold") == "Pa"
     fill_in(form, "failure.threshold", "2", unit="MPa")
-    assert form_spec(page)["failure"] == {"criterion": "max_principal_stress", "threshold": 2e6}
+    assert form_spec(page)["failure"] == {"criterion": "max_principal_stress", "threshold": 2e6, **PRESET_DEBRIS}
     criterion.select_option("travel_distance")                    # another quantity: the stress is cleared
     units = form.locator("select[data-unit-for='failure.threshold'] option").all_inner_texts()
     assert units == ["µm", "mm", "m"]
     assert threshold.input_value() == ""
     fill_in(form, "failure.threshold", "0.5", unit="mm")
-    assert form_spec(page)["failure"] == {"criterion": "travel_distance", "threshold": 5e-4}
+    assert form_spec(page)["failure"] == {"criterion": "travel_distance", "threshold": 5e-4, **PRESET_DEBRIS}
     page.shot("failure-from-preset")
     group.locator("input.group-toggle").uncheck()
     assert form_spec(page)["failure"] is None  # back to the preset's
