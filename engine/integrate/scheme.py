@@ -11,6 +11,8 @@ from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
     ACC_PREV,
+    COMPRESSION,
+    COMPRESSION_NEXT,
     CSOUND,
     DENERGY,
     DRHO,
@@ -62,7 +64,8 @@ def update_pressure_pointwise(real, ints, n, table, art_stress):
 @parallel_kernel
 def kick_drift_pointwise(real, ints, n, dt):
     """Steps 1–2: x(n+1) = x + dt (v + XSPH) + dt^2/2 a (velocity Verlet); v, density and deviatoric
-    stress predicted to n+1 by Euler so the rates are evaluated at one consistent time level."""
+    stress predicted to n+1 by Euler so the rates are evaluated at one consistent time level; the previous
+    rates kept (the trapezoidal correction's f(n), and the Balsara fraction the pair loop reads)."""
     for i in prange(n):
         if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
             continue
@@ -73,6 +76,7 @@ def kick_drift_pointwise(real, ints, n, dt):
                 real[POS + a, i] += dt * (real[VEL + a, i] + 0.5 * dt * real[ACC + a, i] + real[XSPH + a, i])
                 real[VEL + a, i] += dt * real[ACC + a, i]
         real[DRHO_PREV, i] = real[DRHO, i]
+        real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
         real[RHO, i] += dt * real[DRHO, i]
         for k in range(6):
             real[DSDEV_PREV + k, i] = real[DSDEV + k, i]

@@ -55,8 +55,10 @@ FIELDS: tuple[FieldDef, ...] = (
     # largest von Mises stress sqrt(3/2 s:s) a solid has carried so far (the stress-wave "influence" of paper 001)
     FieldDef("peak_von_mises_stress", 1, np.float64, "Pa", True),
     # Balsara (1995) compression fraction |div v| / (|div v| + |curl v| + 1e-4 c / h) of a solid, from its
-    # velocity gradient of the last rate evaluation: scales the artificial viscosity of debris pairs
+    # velocity gradient: the one the pair loop reads (scaling the artificial viscosity of debris pairs) is
+    # the previous step's, copied at the start of each step from the one it writes (no read-write race)
     FieldDef("compression_fraction", 1, np.float64, "-", False),
+    FieldDef("compression_fraction_next", 1, np.float64, "-", False),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
     FieldDef("material_id", 1, np.int32, "-", True),
@@ -121,6 +123,7 @@ SEFF = ROW["effective_principal_stress"]
 SATDEG = ROW["saturation_degree"]
 PEAK_VM = ROW["peak_von_mises_stress"]
 COMPRESSION = ROW["compression_fraction"]
+COMPRESSION_NEXT = ROW["compression_fraction_next"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
 MAT = ROW["material_id"]

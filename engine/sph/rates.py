@@ -23,7 +23,7 @@ from engine.materials.table import IS_SOLID, POROSITY, SHEAR, SOUND
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
-    COMPRESSION,
+    COMPRESSION_NEXT,
     DENERGY,
     DRHO,
     DSDEV,
@@ -150,7 +150,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below
-        real[COMPRESSION, i] = compression_fraction(grad_v, row_i[SOUND], h)
+        real[COMPRESSION_NEXT, i] = compression_fraction(grad_v, row_i[SOUND], h)
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[SHEAR], ds)
         de += stress_power(s_full, grad_v) / rho_i  # the elastic strain energy's deviatoric part

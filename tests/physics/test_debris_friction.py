@@ -14,12 +14,12 @@ The material is Kimachi's density and Poisson ratio with E / 100 (77 MPa): frict
 stiffness, and the softer rock takes 10 x fewer steps (about 5 s a run). Its artificial viscosity is the
 rock preset's (alpha = beta = 2.5).
 - On a wall floor: a = 3 alpha g within 10 % (measured 4.64 m/s^2, -1.5 %). Frictionless debris keeps
-  sliding, within 15 % of that deceleration (measured 0.55 m/s^2, 12 %: the viscosity left after the
+  sliding, within 15 % of that deceleration (measured 0.59 m/s^2, 13 %: the viscosity left after the
   Balsara switch, engine.sph.pairs.debris_viscosity_scale). Without the switch it lost 3.4 m/s^2 whatever
   its friction. The engine before this friction (2ef9764) had frictionless debris only, which fails the
   first check.
 - On intact rock (5 rows of the same rock, unfailed, on a wall): a = 3 alpha g within 15 % (measured
-  4.26 m/s^2, -9.5 %). The debris-intact contact keeps the full artificial viscosity (without it the
+  4.26 m/s^2, -9.6 %). The debris-intact contact keeps the full artificial viscosity (without it the
   slab went unstable), so the first debris row moves with the intact rock and the slab slides on debris.
 """
 from __future__ import annotations
