@@ -169,7 +169,7 @@ def test_saturation_metrics(runs):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, 15 us, dx 0.1 mm, accumulated strain 0.06, pore "
-                   "water at 0 Pa gauge): excavated ratio dry 18.33 % > checkered 11.50 % > bcc 9.00 % (110/69/54 "
+                   "water at 0 Pa gauge): excavated ratio dry 18.33 % > checkered 11.67 % > bcc 9.00 % (110/70/54 "
                    "removed; 10.67/7.83/6.33 % before the debris change of de2be85, 8.33/7.17/5.50 % before the "
                    "volume-form water-rock pairs): undrained pore water stiffens and loads the rock, and the strain criterion sees "
                    "no effective stress; no constant tuned")
