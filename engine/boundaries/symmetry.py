@@ -13,7 +13,7 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, serial
-from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
+from engine.particles.fields import DISP_GRAD, GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
 _FLIP_A = (3, 3, 4)
@@ -69,5 +69,9 @@ def add_symmetry_ghosts(real, ints, n, planes, support, flags):
                 real[row + a, g] = -real[row + a, i]
             real[SDEV + _FLIP_A[a], g] = -real[SDEV + _FLIP_A[a], i]
             real[SDEV + _FLIP_B[a], g] = -real[SDEV + _FLIP_B[a], i]
+            for b in range(3):  # the displacement gradient's row a and column a change sign (a, a: twice)
+                if b != a:
+                    real[DISP_GRAD + 3 * a + b, g] = -real[DISP_GRAD + 3 * a + b, i]
+                    real[DISP_GRAD + 3 * b + a, g] = -real[DISP_GRAD + 3 * b + a, i]
             total += 1
     return total

@@ -13,6 +13,9 @@ from engine.particles.fields import (
     ACC_PREV,
     COMPRESSION,
     COMPRESSION_NEXT,
+    DISP_GRAD,
+    DISP_GRAD_NEXT,
+    VEL_GRAD,
     CSOUND,
     DENERGY,
     DRHO,
@@ -77,6 +80,12 @@ def kick_drift_pointwise(real, ints, n, dt):
                 real[VEL + a, i] += dt * real[ACC + a, i]
         real[DRHO_PREV, i] = real[DRHO, i]
         real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
+        for a in range(3):  # H at the new step: dH/dt = (I - H) L (engine.sph.hourglass)
+            for b in range(3):
+                rate = real[VEL_GRAD + 3 * a + b, i]
+                for c in range(3):
+                    rate -= real[DISP_GRAD_NEXT + 3 * a + c, i] * real[VEL_GRAD + 3 * c + b, i]
+                real[DISP_GRAD + 3 * a + b, i] = real[DISP_GRAD_NEXT + 3 * a + b, i] + dt * rate
         real[RHO, i] += dt * real[DRHO, i]
         for k in range(6):
             real[DSDEV_PREV + k, i] = real[DSDEV + k, i]

@@ -13,6 +13,7 @@ from engine.materials.table import (
     DEBRIS_CONE,
     FAILURE,
     FAILURE_THRESHOLD,
+    HOURGLASS,
     IS_SOLID,
     LAW,
     MIN_PRESSURE,
@@ -29,10 +30,11 @@ BULK = LAW  # bulk modulus K [Pa]
 
 
 def parameters(spec: ElasticMaterial, reference_velocity: float) -> dict[int, float]:
-    """Law columns: moduli, P-wave speed, artificial stress, the failure criterion and the debris cone."""
+    """Law columns: moduli, P-wave speed, artificial stress, hourglass damping, the failure criterion and the
+    debris cone."""
     k, g = spec.bulk_modulus, spec.shear_modulus
     return {SOUND: math.sqrt((k + 4.0 * g / 3.0) / spec.density), BULK: k, SHEAR: g, IS_SOLID: 1.0,
-            ART_STRESS: spec.artificial_stress, FAILURE: failure.CRITERIA[spec.failure.criterion],
+            ART_STRESS: spec.artificial_stress, HOURGLASS: spec.hourglass_damping, FAILURE: failure.CRITERIA[spec.failure.criterion],
             FAILURE_THRESHOLD: spec.failure.threshold, MIN_PRESSURE: -math.inf,
             DEBRIS_CONE: drucker_prager.cone_slope(spec.failure.debris_friction_angle)}
 

@@ -24,7 +24,8 @@ FAILURE_THRESHOLD = 10  # critical strain [-], travel distance [m] or tensile st
 POROSITY = 11  # pore volume fraction n of a saturated solid [-] (0: dry), set by the scenario that adds pore water
 MIN_PRESSURE = 12  # pressure floor [Pa]: a fluid's cavitation pressure; -inf for solids (tension carried)
 DEBRIS_CONE = 13  # Drucker-Prager cone slope alpha [-] of a solid once failed (engine.materials.drucker_prager)
-LAW = 14  # first column of the law's own parameter block
+HOURGLASS = 14  # hourglass damping zeta [-] of a solid (engine.sph.hourglass); 0 for fluids
+LAW = 15  # first column of the law's own parameter block
 LAW_WIDTH = 8
 N_COLUMNS = LAW + LAW_WIDTH
 

@@ -6,7 +6,7 @@ import math
 import numpy as np
 
 from engine.materials.build import build_material_table
-from engine.materials.table import IS_SOLID
+from engine.materials.table import IS_SOLID, RHO0
 from engine.particles.fields import DYNAMIC, FREE_SLIP, NO_SLIP, WALL
 from engine.scenarios import geometry as geo
 from engine.scenarios.state import InitialState, ParticleBlock, assemble, hydrostatic_density
@@ -38,6 +38,18 @@ def reference_velocity(spec: CustomSpec) -> float:
     return max(max(speeds), math.sqrt(2.0 * spec.gravity * max(heights)), 1e-3)
 
 
+def applied_acceleration(spec: CustomSpec, points: np.ndarray, density: np.ndarray) -> np.ndarray | None:
+    """(n, 3) acceleration [m/s^2] of body particles under the spec's surface loads: a loaded particle's face
+    dx^(dim-1) carries the traction t, so its acceleration is t dx^(dim-1) / (rho dx^dim); None: no load."""
+    acc = np.zeros((len(points), 3))
+    for load in spec.surface_loads:
+        inside = geo.inside_box(points, spec.vector(load.lower, "lower"), spec.vector(load.upper, "upper"),
+                                spec.dimension)
+        acc[inside] += np.asarray(spec.vector(load.traction, "traction")) / (density[inside, None]
+                                                                               * spec.particle_spacing)
+    return acc if acc.any() else None
+
+
 def build_custom(spec: CustomSpec) -> InitialState:
     """Particle set of a custom spec: walls first, then bodies in order (overlapping points dropped)."""
     v_ref = reference_velocity(spec)
@@ -64,8 +76,9 @@ def build_custom(spec: CustomSpec) -> InitialState:
         if row[IS_SOLID] == 0.0 and spec.gravity > 0.0 and not any(velocity) and len(pts) \
                 and not periodic_along_gravity:
             density = hydrostatic_density(pts, pts[:, 2].max() + 0.5 * dx, row, spec.gravity)
+        loaded = applied_acceleration(spec, pts, np.full(len(pts), row[RHO0]) if density is None else density)
         blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density,
-                                    held=body.held))
+                                    held=body.held, applied_acceleration=loaded))
         placed = np.concatenate([placed, pts])
     planes = [(AXES[p.axis], p.position) for p in spec.symmetry_planes]
     domain = None

@@ -35,6 +35,7 @@ class ParticleBlock:
     mass: np.ndarray | float | None = None  # [kg] (per unit thickness in 2D); None: density x dx^dim
     phase: int = 0  # phase label (fields.PORE_WATER for pore water)
     held: bool = False  # clamped: the particles never move (BoxBody.held)
+    applied_acceleration: np.ndarray | None = None  # (n, 3) [m/s^2]: surface tractions as t dx^(dim-1) / m
 
 
 @dataclass
@@ -62,7 +63,8 @@ def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0
     return SolverParams(dimension=dim, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, spacing=dx,
                         particle_volume=dx ** dim, w_spacing=float(kernel_value(dx / h, kind, sigma)),
                         gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
-                        density_diffusion=num.density_diffusion, cfl=num.cfl, min_dt=num.min_dt,
+                        density_diffusion=num.density_diffusion, cfl=num.cfl,
+                        damping_rate=num.damping_rate, min_dt=num.min_dt,
                         repulsion_strength=float(repulsion[0]), repulsion_range=float(repulsion[1]),
                         outflow=spec.outflow,
                         domain_lower=np.asarray(domain_lower, float), domain_upper=np.asarray(domain_upper, float))
@@ -125,6 +127,8 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         set_field(real, ints, "wall_condition", np.full(count, b.wall_condition), start)
         set_field(real, ints, "held", np.full(count, int(b.held)), start)
         set_field(real, ints, "temperature", np.full(count, 293.15), start)
+        if b.applied_acceleration is not None:
+            set_field(real, ints, "applied_acceleration", b.applied_acceleration, start)
         start += count
     grid = make_grid(lo, hi, prm.support, spec.dimension)
     buffers = Buffers(real=real, ints=ints, real_alt=np.empty_like(real), ints_alt=np.empty_like(ints),

@@ -59,6 +59,7 @@ class MieGruneisenWater(WaterBase):
                                      "(Table 2: 1.397).")
 
 
+HOURGLASS_DAMPING = 0.1  # [-] ElasticMaterial.hourglass_damping: a numerical choice, see engine.sph.hourglass
 DEBRIS_FRICTION_ANGLE = 0.0  # [deg] flooded debris (see FailureSpec.debris_friction_angle); dry rock 25-35 deg
 MAX_ELASTIC_STRAIN = 0.05  # current equivalent strain sigma_vM / 3G = 0.05 means sigma_vM = 0.06 E (nu 0.25) [-]
 
@@ -114,6 +115,11 @@ class ElasticMaterial(Frozen):
     av_beta: float = Field(2.5, ge=0, description="Artificial viscosity beta [-] (paper 000: 2.5 for rock).")
     artificial_stress: float = Field(0.3, ge=0, le=1, description="Monaghan/Gray tensile-instability "
                                      "correction factor epsilon [-] (0 switches it off).")
+    hourglass_damping: float = Field(HOURGLASS_DAMPING, ge=0, le=0.3, description="zeta [-]: stiffness "
+                                     "zeta G and viscosity zeta rho0 c_S h on the zero-energy (zig-zag) part of "
+                                     "the motion, the part the velocity gradient does not see "
+                                     "(engine.sph.hourglass); 0 is off. Above 0.3 the explicit step is "
+                                     "unstable (1.0 was, at cfl 0.25).")
     failure: FailureSpec = Field(default_factory=FailureSpec, description="Failure criterion and threshold.")
 
     @property

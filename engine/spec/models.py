@@ -108,6 +108,17 @@ class PeriodicAxis(Frozen):
     upper: float = Field(description="Upper face [m]; the period is upper - lower, at least two kernel supports.")
 
 
+class SurfaceLoad(Frozen):
+    """A dead surface traction (force per unit area, fixed in magnitude and direction from t = 0) on the body
+    particles inside a box, normally one surface row: each carries t dx^(dim-1), its face area times t
+    (per unit thickness in 2D), as the applied acceleration t / (rho dx) (engine.scenarios.custom)."""
+
+    lower: Vector = Field(description="Lower corner of the box whose body particles are loaded [m].")
+    upper: Vector = Field(description="Upper corner [m].")
+    traction: Vector = Field(description="Traction t on each loaded particle's face [Pa] (e.g. (0, -q) in 2D "
+                             "for a pressure q pushing down on a top face).")
+
+
 class Domain(Frozen):
     """Box outside which a particle counts as escaped (a stability stop)."""
 
@@ -126,6 +137,9 @@ class Numerics(Frozen):
     density_diffusion: float = Field(0.1, ge=0, le=1, description="delta-SPH density diffusion "
                                      "coefficient delta [-] (Molteni & Colagrossi 2009; 0 is off).")
     min_dt: float = Field(1e-12, gt=0, description="dt below this [s] stops the run as a dt collapse.")
+    damping_rate: float = Field(0.0, ge=0, description="zeta [1/s]: mass-proportional damping dv/dt = -zeta v "
+                                "on every dynamic particle, for quasi-static solutions by dynamic relaxation "
+                                "(about 2 pi over the slowest period damps it critically); 0 is off.")
 
 
 # ------------------------------------------------------------------------------------------- scenarios
@@ -194,6 +208,8 @@ class CustomSpec(ScenarioBase):
                                                    description="Non-reflecting (sponge) layers at faces.")
     periodic: list[PeriodicAxis] = Field(default_factory=list, description="Periodic axes; bodies and walls "
                                          "must lie between their faces on those axes.")
+    surface_loads: list[SurfaceLoad] = Field(default_factory=list, description="Dead surface tractions on "
+                                             "body particles.", json_schema_extra=ADVANCED)
 
     @model_validator(mode="after")
     def _check(self) -> "CustomSpec":
@@ -206,6 +222,8 @@ class CustomSpec(ScenarioBase):
         vectors += [(f"walls.{k}.{f}", getattr(w, f)) for k, w in enumerate(self.walls)
                     for f in ("lower", "upper", "inner_lower", "inner_upper") if hasattr(w, f)]
         vectors += [(f"probes.{k}.position", p.position) for k, p in enumerate(self.probes)]
+        vectors += [(f"surface_loads.{k}.{f}", getattr(ld, f)) for k, ld in enumerate(self.surface_loads)
+                    for f in ("lower", "upper", "traction")]
         if self.domain is not None:
             vectors += [("domain.lower", self.domain.lower), ("domain.upper", self.domain.upper)]
         for name, v in vectors:
@@ -214,7 +232,8 @@ class CustomSpec(ScenarioBase):
                               if isinstance(b, BoxBody)]
                              + [(f"walls.{k}", getattr(w, "lower", getattr(w, "inner_lower", None)),
                                  getattr(w, "upper", getattr(w, "inner_upper", None)))
-                                for k, w in enumerate(self.walls)]):
+                                for k, w in enumerate(self.walls)]
+                             + [(f"surface_loads.{k}", ld.lower, ld.upper) for k, ld in enumerate(self.surface_loads)]):
             if any(a >= b for a, b in zip(lo, hi)):
                 raise ValueError(f"{name}: lower corner must be below the upper corner in every axis")
         if self.dimension == 2 and any(p.axis == "y" for p in self.symmetry_planes):

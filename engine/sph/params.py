@@ -21,6 +21,7 @@ class SolverParams(NamedTuple):
     xsph_epsilon: float  # XSPH epsilon [-]
     density_diffusion: float  # delta-SPH delta [-]
     cfl: float  # Courant number [-]
+    damping_rate: float  # zeta of the mass-proportional damping dv/dt = -zeta v [1/s]; 0 is off
     min_dt: float  # dt collapse threshold [s]
     repulsion_strength: float  # D of paper 000 eq. 19 [m^2/s^2]; 0 is off
     repulsion_range: float  # r0 of paper 000 eq. 19 [m]

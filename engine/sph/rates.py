@@ -4,7 +4,8 @@ One fused gather loop over neighbours serves water and solids (paper 000: "the s
 pair is classified (engine.sph.pairs.pair_class) and its class's function returns its share; the loop
 sums them and turns the velocity gradient of solids (an intact one's from its intact solid and wall
 neighbours, a failed one's from every solid and wall neighbour), with the kernel-gradient correction where
-no water touches them (engine.sph.velocity_gradient), into the Jaumann stress rate (paper 000 eq. 15). Each
+no water touches them (engine.sph.velocity_gradient), into the Jaumann stress rate (paper 000 eq. 15), and
+adds the hourglass control of intact solids on what that gradient does not see (engine.sph.hourglass). Each
 rock particle's pore pressure (Shepard mean of its pore-water neighbours) goes to pore_pressure, and its
 degree of saturation S_r (pore-water volume fraction over the rock's porosity, at most 1; Bishop 1959) to
 saturation_degree: 1 where the pores are full (bcc), ~0.5 where half of them are (checkered).
@@ -18,11 +19,14 @@ import math
 import numpy as np
 
 from engine._jit import inline, pair_kernel, prange
+from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
-from engine.materials.table import IS_SOLID, POROSITY, SHEAR, SOUND
+from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, RHO0, SHEAR, SOUND
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
+    APPLIED_ACC,
+    DISP_GRAD_NEXT,
     COMPRESSION_NEXT,
     DENERGY,
     DRHO,
@@ -40,10 +44,11 @@ from engine.particles.fields import (
     SATDEG,
     SDEV,
     VEL,
+    VEL_GRAD,
     WALL,
     XSPH,
 )
-from engine.sph import pairs, velocity_gradient
+from engine.sph import hourglass, pairs, velocity_gradient
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
 from engine.sph.pair_terms import artificial_viscosity, compression_fraction
@@ -60,6 +65,8 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
         s_i = np.empty(6)
         grad_v = np.empty((3, 3))
         moment = np.empty((3, 3))
+        hg = np.empty(hourglass.N_SUMS)
+        hg_mats = np.empty((3, 3, 3))
         s_full = np.empty((3, 3))
         ds = np.empty(6)
         sums = np.empty(3)
@@ -68,13 +75,39 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
             if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
                 continue
             block_pairs += _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v,
-                                     moment, s_full, ds, sums)
+                                     moment, hg, hg_mats, s_full, ds, sums)
         pairs_total += block_pairs
     return pairs_total
 
 
 @inline
-def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, s_full, ds, sums):
+def _hourglass_control(real, i, row, grad_v, moment, hg, mats):
+    """Add the hourglass control (engine.sph.hourglass) to i's acceleration, and write i's corrected
+    displacement and velocity gradients for the next step's pair loop (the velocity gradient corrected even
+    where the stress rate does not take it, a wetted particle). `mats` is (3, 3, 3) scratch."""
+    grad_u, lower, inverse = mats[0], mats[1], mats[2]
+    for a in range(3):
+        for b in range(3):
+            grad_u[a, b] = hg[hourglass.GRAD_U + 3 * a + b]
+    lower[:, :] = moment
+    velocity_gradient.correct(grad_u, lower, inverse)
+    for a in range(3):
+        for b in range(3):
+            real[DISP_GRAD_NEXT + 3 * a + b, i] = grad_u[a, b]
+            grad_u[a, b] = grad_v[a, b]
+    lower[:, :] = moment
+    velocity_gradient.correct(grad_u, lower, inverse)
+    for a in range(3):
+        for b in range(3):
+            real[VEL_GRAD + 3 * a + b, i] = grad_u[a, b]
+    stiffness = row[HOURGLASS] * row[SHEAR] / real[RHO, i]
+    for a in range(3):
+        real[ACC + a, i] += stiffness * hg[hourglass.FORCE + a]
+
+
+@inline
+def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, hg, hg_mats, s_full,
+              ds, sums):
     h = prm.h
     row_i = table[ints[MAT, i]]
     solid_i = row_i[IS_SOLID] > 0.0
@@ -83,10 +116,14 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     rho_i, p_i = real[RHO, i], real[PRES, i]
     for k in range(6):  # s_i / rho_i^2 (zero for fluids)
         s_i[k] = real[SDEV + k, i] / (rho_i * rho_i) if solid_i else 0.0
-    ax, ay, az = 0.0, 0.0, -prm.gravity
+    zeta = prm.damping_rate  # dynamic relaxation (spec numerics.damping_rate)
+    ax = real[APPLIED_ACC, i] - zeta * vxi
+    ay = real[APPLIED_ACC + 1, i] - zeta * vyi
+    az = real[APPLIED_ACC + 2, i] - zeta * vzi - prm.gravity
     div = drho = de = sx = sy = sz = 0.0
     grad_v[:, :] = 0.0
     moment[:, :] = 0.0
+    hg[:] = 0.0
     porous_i = solid_i and row_i[POROSITY] > 0.0
     # pore-water sums (V_a W_ia, V_a p_a W_ia) and the rock volume S_r is measured in (V_j W_ij, i included)
     sums[pairs.PORE_W] = sums[pairs.PORE_PW] = 0.0
@@ -119,10 +156,10 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
                                           rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
                 share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
-                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment)
+                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
-                                          vdotg, iso, s_i, art_stress, grad_v, moment, sums, porous_i)
+                                          vdotg, iso, s_i, art_stress, grad_v, moment, hg, sums, porous_i)
             elif cls == pairs.PORE_WATER_PAIR:
                 wetted = True
                 share = pairs.pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij,
@@ -148,6 +185,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         pore_w = sums[pairs.PORE_W]
         real[PPORE, i] = sums[pairs.PORE_PW] / pore_w if pore_w > 0.0 else 0.0
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
+        if row_i[HOURGLASS] > 0.0 and not failure.is_failed(ints, i):
+            _hourglass_control(real, i, row_i, grad_v, moment, hg, hg_mats)
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below
         real[COMPRESSION_NEXT, i] = compression_fraction(grad_v, row_i[SOUND], h)

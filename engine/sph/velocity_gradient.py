@@ -19,6 +19,7 @@ the momentum equation too (Bonet & Lok 1999), not built.
 from __future__ import annotations
 
 from engine._jit import inline
+from engine.sph import hourglass
 
 # L is applied only when det L exceeds this: a 3D corner has det about 1/512; a particle whose few
 # neighbours lie in a line or plane (det -> 0) keeps the uncorrected estimate
@@ -26,9 +27,11 @@ MIN_MOMENT_DETERMINANT = 1.0e-4
 
 
 @inline
-def add_pair(grad_v, moment, vol_j, vx, vy, vz, dx, dy, dz, gx, gy, gz):
+def add_pair(grad_v, moment, hg, real, i, j, wall_j, vol_j, r2, h, vx, vy, vz, dx, dy, dz, gx, gy, gz):
     """grad_v[a, b] += V_j (v_j - v_i)_a dW/dx_b and moment[a, b] += V_j (x_j - x_i)_a dW/dx_b
-    (v_ij = v_i - v_j and x_ij = x_i - x_j given)."""
+    (v_ij = v_i - v_j and x_ij = x_i - x_j given), and the same pair to the hourglass sums `hg`
+    (engine.sph.hourglass: the displacement gradient over the same neighbours and its residual)."""
+    hourglass.add_pair(hg, real, i, j, wall_j, vol_j, r2, h, dx, dy, dz, gx, gy, gz)
     rel_v = (vx, vy, vz)
     rel_x = (dx, dy, dz)
     grad_w = (gx, gy, gz)

@@ -1,4 +1,5 @@
-"""The velocity gradient that drives a solid's stress (issue 13 item 2), read through the whole pair loop.
+"""The velocity gradient that drives a solid's stress (issue 13 item 2), read through the whole pair loop,
+and the hourglass control on what it does not see (engine.sph.hourglass).
 
 Closed forms: a linear velocity field v = A x has the strain rate D = (A + A^T) / 2 everywhere, so with zero
 stress the Jaumann rate (paper 000 eq. 15) is 2 G dev(D) at every particle, surface, edge and corner
@@ -24,10 +25,12 @@ RATE = 1.0e3  # velocity-gradient scale [1/s]
 VOIGT = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 
 
-def _block(dimension: int, velocity, stress=None, failed=None):
+def _block(dimension: int, velocity, stress=None, failed=None, hourglass=0.0, initial=None, grad_u=None):
     """A stress-free (or uniformly stressed) Kimachi block of 8 x 6 (x 5) particles, no gravity, no walls,
-    its rates evaluated once at the given velocity field (a function of the positions)."""
-    rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    its rates evaluated once at the given velocity field (a function of the positions); `initial` maps the
+    positions to the initial positions and `grad_u` is the displacement gradient of the previous step, both
+    read by the hourglass control."""
+    rock = preset("kimachi_sandstone", failure={"criterion": "none"}, hourglass_damping=hourglass)
     upper = (8 * DX, 6 * DX) if dimension == 2 else (8 * DX, 6 * DX, 5 * DX)
     lower = (0.0,) * dimension
     spec = CustomSpec(dimension=dimension, particle_spacing=DX, gravity=0.0, materials={"rock": rock},
@@ -40,6 +43,10 @@ def _block(dimension: int, velocity, stress=None, failed=None):
         set_field(b.real, b.ints, "deviatoric_stress", np.tile(stress, (n, 1)))
     if failed is not None:
         set_field(b.real, b.ints, "failed", failed(pos).astype(np.int32))
+    if initial is not None:
+        set_field(b.real, b.ints, "initial_position", initial(pos))
+    if grad_u is not None:
+        set_field(b.real, b.ints, "displacement_gradient", np.tile(grad_u.ravel(), (n, 1)))
     sim = Simulation(state)
     sim.initialise()
     return rock, sim
@@ -101,3 +108,46 @@ def test_sliding_debris_does_not_strain_intact_rock(warm_engine):
     assert intact.sum() == 8 * 4
     assert np.max(sim.field("strain_rate")[intact]) == 0.0
     assert np.max(np.abs(sim.field("deviatoric_stress_rate")[intact])) == 0.0
+
+
+def _zigzag(x):
+    """+1 / -1 on alternating particle rows (z)."""
+    return np.where(np.rint(x[:, 2] / DX - 0.5).astype(int) % 2 == 0, 1.0, -1.0)
+
+
+@pytest.mark.parametrize("dimension", [2, 3])
+def test_hourglass_control_leaves_homogeneous_motion_alone(warm_engine, dimension):
+    """A homogeneous deformation x = F X (stretch, shear and rotation) has no residual at any particle,
+    surfaces and corners included: the accelerations with and without the control agree to round-off
+    (1e-9 of the control's zig-zag scale below), and the displacement gradient it writes for the next step
+    is the exact H = I - F^-1."""
+    active = [0, 2] if dimension == 2 else [0, 1, 2]
+    a = np.zeros((3, 3))
+    a[np.ix_(active, active)] = np.array([[0.3, -0.7, 1.1], [0.2, -0.4, 0.5], [0.9, 0.6, 0.8]])[:len(active), :len(active)]
+    f_inv = np.linalg.inv(np.eye(3) + 1e-3 * a)
+    grad_u = np.eye(3) - f_inv
+    runs = [_block(dimension, lambda x: RATE * x @ a.T, hourglass=z, initial=lambda x: x @ f_inv.T,
+                   grad_u=grad_u)[1] for z in (0.0, 0.1)]
+    without, with_control = (sim.field("acceleration") for sim in runs)
+    scale = 0.1 * 3.21e9 / 2000.0 * 1e-6 / DX ** 2  # zeta G / rho * |u| / dx^2 for a 1 um zig-zag
+    print("max |a difference| / scale", np.max(np.abs(with_control - without)) / scale)
+    assert np.max(np.abs(with_control - without)) <= 1e-9 * scale
+    written = runs[1].field("displacement_gradient_next")
+    assert np.max(np.abs(written - grad_u.ravel())) <= 1e-9 * np.abs(grad_u).max()
+
+
+def test_hourglass_control_restores_a_zigzag(warm_engine):
+    """A 2 dx zig-zag of vertical displacement, which the gradient hardly sees, is pushed back at every
+    interior particle: the control's acceleration opposes it, at least 0.1 zeta G / rho |u| / dx^2 with
+    zeta = 0.1 (the Laplacian of a zig-zag is of order -8 u / dx^2 per axis); without it, nothing does."""
+    amp_u = 1e-6  # [m]
+    up = np.array([0.0, 0.0, 1.0])
+    runs = [_block(2, lambda x: 0.0 * x, hourglass=z, initial=lambda x: x - amp_u * _zigzag(x)[:, None] * up)[1]
+            for z in (0.0, 0.1)]
+    pos = runs[0].field("position")
+    interior = ((pos[:, 0] > 2 * DX) & (pos[:, 0] < 6 * DX) & (pos[:, 2] > 2 * DX) & (pos[:, 2] < 4 * DX))
+    control = runs[1].field("acceleration")[interior, 2] - runs[0].field("acceleration")[interior, 2]
+    sign = _zigzag(pos[interior])
+    scale = 0.1 * 3.21e9 / 2000.0 * amp_u / DX ** 2
+    print("control / scale", control * sign / scale)
+    assert np.all(control * sign <= -0.1 * scale)
