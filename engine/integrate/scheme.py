@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from engine._jit import inline, parallel_kernel, prange
+from engine._jit import parallel_kernel, prange
 from engine.materials import dispatch, failure
 from engine.materials.elastic import artificial_stress
 from engine.materials.table import ART_STRESS, IS_SOLID
@@ -13,9 +13,11 @@ from engine.particles.fields import (
     ACC_PREV,
     COMPRESSION,
     COMPRESSION_NEXT,
+    DISP_GRAD,
+    DISP_GRAD_NEXT,
+    VEL_GRAD,
     CSOUND,
     DENERGY,
-    DISP_GRAD,
     DRHO,
     DRHO_PREV,
     DSDEV,
@@ -33,7 +35,6 @@ from engine.particles.fields import (
     SDEV,
     STRAIN,
     VEL,
-    VEL_GRAD,
     XSPH,
 )
 
@@ -63,18 +64,6 @@ def update_pressure_pointwise(real, ints, n, table, art_stress):
             artificial_stress(sigma, rho, row[ART_STRESS], art_stress[:, i])
 
 
-@inline
-def _advance_displacement_gradient(real, i, dt):
-    """H += dt (I - H) L, the displacement gradient's rate from the velocity gradient (engine.sph.hourglass);
-    rows are updated from the old H (each row of H H' depends only on the same row of H)."""
-    for a in range(3):
-        h0, h1, h2 = real[DISP_GRAD + 3 * a, i], real[DISP_GRAD + 3 * a + 1, i], real[DISP_GRAD + 3 * a + 2, i]
-        for b in range(3):
-            rate = real[VEL_GRAD + 3 * a + b, i] - (h0 * real[VEL_GRAD + b, i] + h1 * real[VEL_GRAD + 3 + b, i]
-                                                    + h2 * real[VEL_GRAD + 6 + b, i])
-            real[DISP_GRAD + 3 * a + b, i] += dt * rate
-
-
 @parallel_kernel
 def kick_drift_pointwise(real, ints, n, dt):
     """Steps 1–2: x(n+1) = x + dt (v + XSPH) + dt^2/2 a (velocity Verlet); v, density and deviatoric
@@ -91,7 +80,12 @@ def kick_drift_pointwise(real, ints, n, dt):
                 real[VEL + a, i] += dt * real[ACC + a, i]
         real[DRHO_PREV, i] = real[DRHO, i]
         real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
-        _advance_displacement_gradient(real, i, dt)
+        for a in range(3):  # H at the new step: dH/dt = (I - H) L (engine.sph.hourglass)
+            for b in range(3):
+                rate = real[VEL_GRAD + 3 * a + b, i]
+                for c in range(3):
+                    rate -= real[DISP_GRAD_NEXT + 3 * a + c, i] * real[VEL_GRAD + 3 * c + b, i]
+                real[DISP_GRAD + 3 * a + b, i] = real[DISP_GRAD_NEXT + 3 * a + b, i] + dt * rate
         real[RHO, i] += dt * real[DRHO, i]
         for k in range(6):
             real[DSDEV_PREV + k, i] = real[DSDEV + k, i]

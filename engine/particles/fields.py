@@ -62,10 +62,11 @@ FIELDS: tuple[FieldDef, ...] = (
     # external surface traction t of a loaded particle as t dx^(dim-1) / m (spec surface_loads); 0 elsewhere.
     # Added to every step's acceleration; its work is not counted in the energy totals
     FieldDef("applied_acceleration", 3, np.float64, "m/s^2", False),
-    # displacement gradient H = grad u (u = x - X) of an intact solid, row-major, read by the pair loop
-    # (engine.sph.hourglass) and integrated at the kick, dH/dt = (I - H) L, from the corrected velocity
-    # gradient L the pair loop writes
+    # corrected displacement gradient H = grad u (u = x - X) of an intact solid, row-major: the one the pair
+    # loop reads (engine.sph.hourglass) is the one it wrote the step before (_next), brought to the new step at
+    # the kick with the corrected velocity gradient L it wrote with it: H += dt (I - H) L
     FieldDef("displacement_gradient", 9, np.float64, "-", False),
+    FieldDef("displacement_gradient_next", 9, np.float64, "-", False, False),
     FieldDef("velocity_gradient", 9, np.float64, "1/s", False, False),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
@@ -134,6 +135,7 @@ COMPRESSION = ROW["compression_fraction"]
 COMPRESSION_NEXT = ROW["compression_fraction_next"]
 APPLIED_ACC = ROW["applied_acceleration"]
 DISP_GRAD = ROW["displacement_gradient"]
+DISP_GRAD_NEXT = ROW["displacement_gradient_next"]
 VEL_GRAD = ROW["velocity_gradient"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]

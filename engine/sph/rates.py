@@ -21,11 +21,12 @@ import numpy as np
 from engine._jit import inline, pair_kernel, prange
 from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
-from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, SHEAR, SOUND
+from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, RHO0, SHEAR, SOUND
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
     APPLIED_ACC,
+    DISP_GRAD_NEXT,
     COMPRESSION_NEXT,
     DENERGY,
     DRHO,
@@ -81,19 +82,27 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
 
 @inline
 def _hourglass_control(real, i, row, grad_v, moment, hg, mats):
-    """Add the hourglass control (engine.sph.hourglass) to i's acceleration and write i's corrected velocity
-    gradient, which the kick integrates into its displacement gradient (corrected even where the stress
-    rate does not take it, a wetted particle). `mats` is (3, 3, 3) scratch."""
-    corrected, lower, inverse = mats[0], mats[1], mats[2]
-    corrected[:, :] = grad_v
-    lower[:, :] = moment
-    velocity_gradient.correct(corrected, lower, inverse)
+    """Add the hourglass control (engine.sph.hourglass) to i's acceleration, and write i's corrected
+    displacement and velocity gradients for the next step's pair loop (the velocity gradient corrected even
+    where the stress rate does not take it, a wetted particle). `mats` is (3, 3, 3) scratch."""
+    grad_u, lower, inverse = mats[0], mats[1], mats[2]
     for a in range(3):
         for b in range(3):
-            real[VEL_GRAD + 3 * a + b, i] = corrected[a, b]
+            grad_u[a, b] = hg[hourglass.GRAD_U + 3 * a + b]
+    lower[:, :] = moment
+    velocity_gradient.correct(grad_u, lower, inverse)
+    for a in range(3):
+        for b in range(3):
+            real[DISP_GRAD_NEXT + 3 * a + b, i] = grad_u[a, b]
+            grad_u[a, b] = grad_v[a, b]
+    lower[:, :] = moment
+    velocity_gradient.correct(grad_u, lower, inverse)
+    for a in range(3):
+        for b in range(3):
+            real[VEL_GRAD + 3 * a + b, i] = grad_u[a, b]
     stiffness = row[HOURGLASS] * row[SHEAR] / real[RHO, i]
     for a in range(3):
-        real[ACC + a, i] += stiffness * hourglass.residual_force(real, i, hg, a)
+        real[ACC + a, i] += stiffness * hg[hourglass.FORCE + a]
 
 
 @inline
@@ -115,7 +124,6 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     grad_v[:, :] = 0.0
     moment[:, :] = 0.0
     hg[:] = 0.0
-    hourglass_i = solid_i and row_i[HOURGLASS] > 0.0 and not failure.is_failed(ints, i)
     porous_i = solid_i and row_i[POROSITY] > 0.0
     # pore-water sums (V_a W_ia, V_a p_a W_ia) and the rock volume S_r is measured in (V_j W_ij, i included)
     sums[pairs.PORE_W] = sums[pairs.PORE_PW] = 0.0
@@ -148,11 +156,10 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
                                           rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
                 share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
-                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i)
+                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
-                                          vdotg, iso, s_i, art_stress, grad_v, moment, hg, hourglass_i, sums,
-                                          porous_i)
+                                          vdotg, iso, s_i, art_stress, grad_v, moment, hg, sums, porous_i)
             elif cls == pairs.PORE_WATER_PAIR:
                 wetted = True
                 share = pairs.pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij,
@@ -178,7 +185,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         pore_w = sums[pairs.PORE_W]
         real[PPORE, i] = sums[pairs.PORE_PW] / pore_w if pore_w > 0.0 else 0.0
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
-        if hourglass_i:
+        if row_i[HOURGLASS] > 0.0 and not failure.is_failed(ints, i):
             _hourglass_control(real, i, row_i, grad_v, moment, hg, hg_mats)
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below

@@ -28,8 +28,8 @@ VOIGT = ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2))
 def _block(dimension: int, velocity, stress=None, failed=None, hourglass=0.0, initial=None, grad_u=None):
     """A stress-free (or uniformly stressed) Kimachi block of 8 x 6 (x 5) particles, no gravity, no walls,
     its rates evaluated once at the given velocity field (a function of the positions); `initial` maps the
-    positions to the initial positions and `grad_u` is the displacement gradient, both read by the
-    hourglass control."""
+    positions to the initial positions and `grad_u` is the displacement gradient of the previous step, both
+    read by the hourglass control."""
     rock = preset("kimachi_sandstone", failure={"criterion": "none"}, hourglass_damping=hourglass)
     upper = (8 * DX, 6 * DX) if dimension == 2 else (8 * DX, 6 * DX, 5 * DX)
     lower = (0.0,) * dimension
@@ -119,8 +119,8 @@ def _zigzag(x):
 def test_hourglass_control_leaves_homogeneous_motion_alone(warm_engine, dimension):
     """A homogeneous deformation x = F X (stretch, shear and rotation) has no residual at any particle,
     surfaces and corners included: the accelerations with and without the control agree to round-off
-    (1e-9 of the control's zig-zag scale below), given the exact displacement gradient H = I - F^-1, and
-    the velocity gradient it writes for the kick to integrate into H is the exact one."""
+    (1e-9 of the control's zig-zag scale below), and the displacement gradient it writes for the next step
+    is the exact H = I - F^-1."""
     active = [0, 2] if dimension == 2 else [0, 1, 2]
     a = np.zeros((3, 3))
     a[np.ix_(active, active)] = np.array([[0.3, -0.7, 1.1], [0.2, -0.4, 0.5], [0.9, 0.6, 0.8]])[:len(active), :len(active)]
@@ -132,8 +132,8 @@ def test_hourglass_control_leaves_homogeneous_motion_alone(warm_engine, dimensio
     scale = 0.1 * 3.21e9 / 2000.0 * 1e-6 / DX ** 2  # zeta G / rho * |u| / dx^2 for a 1 um zig-zag
     print("max |a difference| / scale", np.max(np.abs(with_control - without)) / scale)
     assert np.max(np.abs(with_control - without)) <= 1e-9 * scale
-    written = runs[1].field("velocity_gradient")  # what the kick integrates into H
-    assert np.max(np.abs(written - RATE * a.ravel())) <= 1e-9 * RATE
+    written = runs[1].field("displacement_gradient_next")
+    assert np.max(np.abs(written - grad_u.ravel())) <= 1e-9 * np.abs(grad_u).max()
 
 
 def test_hourglass_control_restores_a_zigzag(warm_engine):
