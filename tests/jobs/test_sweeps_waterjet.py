@@ -23,7 +23,7 @@ def test_crater_grows_with_jet_velocity(warm_engine, tmp_path: Path):
     removed = [int(r["scenario.removed_particles"]) for r in rows]
     assert speeds == [100.0, 170.0, 240.0]
     assert depth == sorted(depth) and depth[-1] > depth[0]  # deeper at the highest speed, never shallower
-    assert depth[-1] >= 2 * 2.0e-4  # at least two particle spacings at 240 m/s
+    assert depth[-1] >= 2 * 2.0e-4 * (1.0 - 1e-9)  # at least two particle spacings at 240 m/s (round-off)
     assert volume[0] < volume[1] < volume[2] and removed[0] < removed[1] < removed[2]
     data = json.loads((out / "sweep.json").read_text())
     assert all((out / p["name"] / "crater_profile.csv").is_file() for p in data["points"])
