@@ -7,7 +7,8 @@ viscosity; the field is averaged over periods 20-26. Away from the free sides (2
 (3 rows), the zig-zag residual of a field, f_j - (f_{j-1} + f_{j+1}) / 2 between neighbouring columns (shear
 sigma_xz) or rows (sigma_zz), is the part a smooth field does not have (it is zero for any linear field).
 Tolerances: the rms residual of sigma_xz <= 5 % of its largest magnitude, and of sigma_zz <= 5 % of the
-base load rho g H. Measured: sigma_xz 1.3 %, sigma_zz 2.3 %. The engine before the stress-carrying walls and
+base load rho g H. Measured: sigma_xz 0.5 %, sigma_zz 0.4 % (1.3 % and 2.3 % before the hourglass control,
+engine.sph.hourglass). The engine before the stress-carrying walls and
 the corrected gradient (5926cc4): sigma_xz 3.7 % (passes: the column-to-column shear pattern the review saw
 is not in this set-up) and sigma_zz 82.7 % (a row-to-row zig-zag of the load): it fails.
 """
