@@ -210,7 +210,8 @@ def test_settled_disc_load_matches_boussinesq():
     """3D quarter model (symmetry planes x = 0, y = 0) of a Kimachi block 24 dx wide and deep on walls, the
     disc load on the top-row particles whose centres lie within 4 dx of the axis (13 in the quarter; the
     closed form takes the radius of the same area, 4.07 dx), settled as in 2D for 4 T (static from 2 T on).
-    The disc is set on the built state: `surface_loads` selects boxes. Long: 19,683 particles, about 2-3 minutes here.
+    The disc is set on the built state: `surface_loads` selects boxes. Long: 19,683 particles, about 2-3
+    minutes here.
     Measured (rows 2 dx and deeper within 3 a; tolerances 0.1 q and the shape margins below): sigma_xx
     0.060 q, sigma_zz 0.094 q, tau_xz 0.021 q. Displacement region depth / diameter at 0.8, 0.5, 0.3 of its
     peak: 0.50, 0.60, 0.75 (closed form 0.50, 0.70, 0.75) - a bowl; equivalent-strain region half-width
