@@ -169,8 +169,9 @@ def test_saturation_metrics(runs):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, 15 us, dx 0.1 mm, accumulated strain 0.06, pore "
-                   "water at 0 Pa gauge): excavated ratio dry 18.33 % > checkered 11.67 % > bcc 9.00 % (110/70/54 "
-                   "removed; 10.67/7.83/6.33 % before the debris change of de2be85, 8.33/7.17/5.50 % before the "
+                   "water at 0 Pa gauge): excavated ratio dry 11.33 % > checkered 8.50 % > bcc 8.00 % (68/51/48 "
+                   "removed; 18.33/11.67/9.00 % before the hourglass control of 388a7d1, 10.67/7.83/6.33 % before "
+                   "the debris change of de2be85, 8.33/7.17/5.50 % before the "
                    "volume-form water-rock pairs): undrained pore water stiffens and loads the rock, and the strain criterion sees "
                    "no effective stress; no constant tuned")
 def test_bcc_excavates_more_than_checkered(runs):
@@ -179,7 +180,8 @@ def test_bcc_excavates_more_than_checkered(runs):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, same runs): entrance diameter dry 4.0 mm, "
-                   "checkered 4.0 mm, bcc 2.8 mm (4.0/2.8/2.6 mm before the debris change of de2be85; dry 2.8 mm "
+                   "checkered 2.6 mm, bcc 2.8 mm (4.0/4.0/2.8 mm before the hourglass control of 388a7d1; "
+                   "4.0/2.8/2.6 mm before the debris change of de2be85; dry 2.8 mm "
                    "before the volume-form water-rock pairs); the pore water resists the impact instead of weakening the "
                    "rock under the critical-strain criterion; no constant tuned")
 def test_saturated_entrance_wider_than_dry(runs):

@@ -54,7 +54,9 @@ def test_outputs_are_complete(base, tmp_path_factory):
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
-                   "0.20 (accumulated strain 0.06; 0.21 before the debris change of de2be85, 0.31 before the volume-form water-rock pairs) vs 0.75 (travel distance 6 um) at 15 us with the 0.8 mm "
+                   "0.11 (accumulated strain 0.06; 0.20 before the hourglass control of 388a7d1, 0.21 before the "
+                   "debris change of de2be85, 0.31 before the volume-form water-rock pairs) vs 0.75 (travel "
+                   "distance 6 um) at 15 us with the 0.8 mm "
                    "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
                    "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
                    "(600 of 1200 rock particles, the crater reaches the bottom: wall_steepness 1.0), "
@@ -72,7 +74,8 @@ def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
 def test_repulsion_ejects_fractured_particles(base, tmp_path_factory):
     """Paper 000 §4.1: with eq. 19 off, fewer fractured particles leave their sites (removed count).
 
-    Measured: 65 removed with D = v^2, 57 without (15 us, with the non-reflecting layers; 50 vs 41 before
+    Measured: 48 removed with D = v^2, 41 without (15 us, with the non-reflecting layers; 65 vs 57 before
+    the hourglass control of 388a7d1; 50 vs 41 before
     the debris change of de2be85, 50 vs 47 before water-rock pairs took the volume form): ordered as the
     paper says."""
     off = _run(tmp_path_factory, "norepulsion", repulsion_strength=0.0)
