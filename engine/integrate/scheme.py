@@ -13,11 +13,10 @@ from engine.particles.fields import (
     ACC_PREV,
     COMPRESSION,
     COMPRESSION_NEXT,
-    DISP_GRAD,
-    DISP_GRAD_NEXT,
-    VEL_GRAD,
     CSOUND,
     DENERGY,
+    DISP_GRAD,
+    DISP_GRAD_NEXT,
     DRHO,
     DRHO_PREV,
     DSDEV,
@@ -35,6 +34,7 @@ from engine.particles.fields import (
     SDEV,
     STRAIN,
     VEL,
+    VEL_GRAD,
     XSPH,
 )
 

@@ -34,7 +34,8 @@ def parameters(spec: ElasticMaterial, reference_velocity: float) -> dict[int, fl
     debris cone."""
     k, g = spec.bulk_modulus, spec.shear_modulus
     return {SOUND: math.sqrt((k + 4.0 * g / 3.0) / spec.density), BULK: k, SHEAR: g, IS_SOLID: 1.0,
-            ART_STRESS: spec.artificial_stress, HOURGLASS: spec.hourglass_damping, FAILURE: failure.CRITERIA[spec.failure.criterion],
+            ART_STRESS: spec.artificial_stress, HOURGLASS: spec.hourglass_damping,
+            FAILURE: failure.CRITERIA[spec.failure.criterion],
             FAILURE_THRESHOLD: spec.failure.threshold, MIN_PRESSURE: -math.inf,
             DEBRIS_CONE: drucker_prager.cone_slope(spec.failure.debris_friction_angle)}
 

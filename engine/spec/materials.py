@@ -116,10 +116,9 @@ class ElasticMaterial(Frozen):
     artificial_stress: float = Field(0.3, ge=0, le=1, description="Monaghan/Gray tensile-instability "
                                      "correction factor epsilon [-] (0 switches it off).")
     hourglass_damping: float = Field(HOURGLASS_DAMPING, ge=0, le=0.3, description="zeta [-]: stiffness "
-                                     "zeta G and viscosity zeta rho0 c_S h on the zero-energy (zig-zag) part of "
-                                     "the motion, the part the velocity gradient does not see "
-                                     "(engine.sph.hourglass); 0 is off. Above 0.3 the explicit step is "
-                                     "unstable (1.0 was, at cfl 0.25).")
+                                     "zeta G on the zero-energy (zig-zag) part of the displacement, the part the "
+                                     "gradient does not see (engine.sph.hourglass); 0 is off. Capped at 0.3: "
+                                     "1.0 was unstable at cfl 0.25 with an earlier form of the control.")
     failure: FailureSpec = Field(default_factory=FailureSpec, description="Failure criterion and threshold.")
 
     @property

@@ -20,8 +20,7 @@ with the corrected velocity gradient L in velocity_gradient), brought to the new
 dH/dt = (I - H) L (field displacement_gradient: no read-write race). Read one step late instead, H lags by
 dt L and the residual takes dt v_ij, a hidden viscosity zeta G dt / rho: a freely ringing bar lost 7.8 % of
 its energy over five transits that way. A wall neighbour takes i's own gradient (one-sided, still exact for
-a linear field). For the zig-zag the stiffness
-gives a frequency of about sqrt(8 zeta) c_S / dx; the artificial viscosity damps it. Its stored energy,
+a linear field). For the zig-zag the stiffness gives a frequency of about sqrt(8 zeta) c_S / dx; the artificial viscosity damps it. Its stored energy,
 1/2 zeta G sum V_i V_j K du^2 / 2, is not counted in the energy totals: it is zero for smooth fields and
 small where it acts. Failed particles (debris) take none of it.
 """

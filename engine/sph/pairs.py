@@ -128,7 +128,7 @@ def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy,
 
 @inline
 def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg,
-         iso, s_i, grad_v, moment, hg):
+         iso, s_i, grad_v, moment, hg, hourglass_i):
     """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
     law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
     extrapolated velocity; for a solid, both deviatoric stresses (the wall's mirrors the solid's) and the wall
@@ -139,7 +139,8 @@ def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, v
         ax, ay, az = _force(m_j, iso, _both(real, s_i, inv_j, j, 0), _both(real, s_i, inv_j, j, 1),
                             _both(real, s_i, inv_j, j, 2), _both(real, s_i, inv_j, j, 3),
                             _both(real, s_i, inv_j, j, 4), _both(real, s_i, inv_j, j, 5), gx, gy, gz)
-        velocity_gradient.add_pair(grad_v, moment, hg, real, i, j, True, m_j / rho_j, r2, h, vx, vy, vz, dx, dy, dz, gx, gy, gz)
+        velocity_gradient.add_pair(grad_v, moment, hg, hourglass_i, real, i, j, True, m_j / rho_j, r2, h, vx, vy, vz,
+                                   dx, dy, dz, gx, gy, gz)
     else:
         ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
         if row_i[VISC] > 0.0 and ints[WALLCOND, j] != FREE_SLIP:
@@ -159,7 +160,7 @@ def _voigt_work(t_xx, t_yy, t_zz, t_xy, t_xz, t_yz, vx, vy, vz, gx, gy, gz):
 
 @inline
 def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j, vdotg, iso, s_i,
-                art_stress, grad_v, moment, hg, sums, porous_i):
+                art_stress, grad_v, moment, hg, hourglass_i, sums, porous_i):
     """Rock on rock: eq. 12 with both deviatoric stresses, the Monaghan/Gray artificial stress, the
     velocity gradient of the Jaumann rate (eq. 15): an intact particle's from intact neighbours only, a failed
     one's from every solid neighbour (engine.materials.failure: debris friction), the fracture repulsion of eq. 19 between a failed and
@@ -180,7 +181,8 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
     art_work = _voigt_work(a_xx, a_yy, a_zz, a_xy, a_xz, a_yz, vx, vy, vz, gx, gy, gz)
     failed_i, failed_j = failure.is_failed(ints, i), failure.is_failed(ints, j)
     if failed_i or not failed_j:  # debris does not shear intact rock; debris is sheared by all (its friction)
-        velocity_gradient.add_pair(grad_v, moment, hg, real, i, j, False, vol_j, r2, h, vx, vy, vz, dx, dy, dz, gx, gy, gz)
+        velocity_gradient.add_pair(grad_v, moment, hg, hourglass_i, real, i, j, False, vol_j, r2, h, vx, vy, vz, dx,
+                                   dy, dz, gx, gy, gz)
     if prm.repulsion_strength > 0.0 and r < prm.repulsion_range and failed_i != failed_j:
         push = fracture_repulsion(r2, prm.repulsion_strength, prm.repulsion_range)
         ax += push * dx

@@ -21,14 +21,14 @@ import numpy as np
 from engine._jit import inline, pair_kernel, prange
 from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
-from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, RHO0, SHEAR, SOUND
+from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, SHEAR, SOUND
 from engine.materials.tensor import full_tensor
 from engine.particles.fields import (
     ACC,
     APPLIED_ACC,
-    DISP_GRAD_NEXT,
     COMPRESSION_NEXT,
     DENERGY,
+    DISP_GRAD_NEXT,
     DRHO,
     DSDEV,
     DSTRAIN,
@@ -124,6 +124,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     grad_v[:, :] = 0.0
     moment[:, :] = 0.0
     hg[:] = 0.0
+    hourglass_i = solid_i and row_i[HOURGLASS] > 0.0 and not failure.is_failed(ints, i)  # debris: none
     porous_i = solid_i and row_i[POROSITY] > 0.0
     # pore-water sums (V_a W_ia, V_a p_a W_ia) and the rock volume S_r is measured in (V_j W_ij, i included)
     sums[pairs.PORE_W] = sums[pairs.PORE_PW] = 0.0
@@ -156,10 +157,11 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
                                           rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
                 share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
-                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg)
+                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
-                                          vdotg, iso, s_i, art_stress, grad_v, moment, hg, sums, porous_i)
+                                          vdotg, iso, s_i, art_stress, grad_v, moment, hg, hourglass_i, sums,
+                                          porous_i)
             elif cls == pairs.PORE_WATER_PAIR:
                 wetted = True
                 share = pairs.pore_water(real, j, solid_i, prm, r, gx, gy, gz, rho_i, p_i, rho_j, m_j, vdotg, pi_ij,
@@ -185,7 +187,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
         pore_w = sums[pairs.PORE_W]
         real[PPORE, i] = sums[pairs.PORE_PW] / pore_w if pore_w > 0.0 else 0.0
         real[SATDEG, i] = min(pore_w / (row_i[POROSITY] * sums[pairs.SOLID_W]), 1.0) if porous_i else 0.0
-        if row_i[HOURGLASS] > 0.0 and not failure.is_failed(ints, i):
+        if hourglass_i:
             _hourglass_control(real, i, row_i, grad_v, moment, hg, hg_mats)
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below

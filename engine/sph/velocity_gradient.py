@@ -27,11 +27,13 @@ MIN_MOMENT_DETERMINANT = 1.0e-4
 
 
 @inline
-def add_pair(grad_v, moment, hg, real, i, j, wall_j, vol_j, r2, h, vx, vy, vz, dx, dy, dz, gx, gy, gz):
+def add_pair(grad_v, moment, hg, hourglass_i, real, i, j, wall_j, vol_j, r2, h, vx, vy, vz, dx, dy, dz, gx, gy,
+             gz):
     """grad_v[a, b] += V_j (v_j - v_i)_a dW/dx_b and moment[a, b] += V_j (x_j - x_i)_a dW/dx_b
-    (v_ij = v_i - v_j and x_ij = x_i - x_j given), and the same pair to the hourglass sums `hg`
-    (engine.sph.hourglass: the displacement gradient over the same neighbours and its residual)."""
-    hourglass.add_pair(hg, real, i, j, wall_j, vol_j, r2, h, dx, dy, dz, gx, gy, gz)
+    (v_ij = v_i - v_j and x_ij = x_i - x_j given), and, where i takes hourglass control, the same pair to
+    its sums `hg` (engine.sph.hourglass: the displacement gradient over the same neighbours, its residual)."""
+    if hourglass_i:
+        hourglass.add_pair(hg, real, i, j, wall_j, vol_j, r2, h, dx, dy, dz, gx, gy, gz)
     rel_v = (vx, vy, vz)
     rel_x = (dx, dy, dz)
     grad_w = (gx, gy, gz)
