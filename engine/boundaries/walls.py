@@ -11,6 +11,14 @@ above unclipped and the Shepard mean of the neighbours' deviatoric stress, the b
 "mirroring" the stress of paper 004 eq. 33 (Bui et al. 2008). The gravity term acts on the pressure only,
 which gives the normal stress sigma_zz its exact lithostatic gradient rho g across the wall (the lateral
 stress then takes rho g instead of K0 rho g over the wall's few layers).
+
+A free-slip wall facing a solid holds it only normally, as a mirror plane would: its stress is the mirror
+image R s R of the mean (R = I - 2 n n, n the wall's unit normal towards its neighbours, the kernel-weighted
+mean of x_f - x_w), so the shear traction s_nt cancels across the wall while the normal stresses carry over,
+and it shows the solid's pairs (engine.sph.rates, engine.sph.hourglass) the tangential part of its
+neighbours' mean velocity and displacement with a zero normal part: a solid slides along it freely, is held
+against it, and a field that varies along the wall keeps its gradient there. At a corner the normal is the
+mean of the two faces' (a diagonal).
 """
 from __future__ import annotations
 
@@ -19,7 +27,24 @@ import numpy as np
 from engine._jit import inline, parallel_kernel, prange
 from engine.materials.dispatch import density_at_pressure
 from engine.materials.table import IS_SOLID, RHO0
-from engine.particles.fields import DYNAMIC, KIND, MASS, MAT, POS, PRES, RHO, SDEV, VBC, VEL, WALL
+from engine.particles.fields import (
+    BDISP,
+    DYNAMIC,
+    FREE_SLIP,
+    KIND,
+    MASS,
+    MAT,
+    POS,
+    POS0,
+    PRES,
+    RHO,
+    SDEV,
+    VBC,
+    VEL,
+    WALL,
+    WALL_NORMAL,
+    WALLCOND,
+)
 from engine.sph.kernels import kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
 
@@ -32,20 +57,47 @@ def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
     for blk in prange((n + BLOCK - 1) // BLOCK):
         ranges = np.empty((2, 25), dtype=np.int64)  # scratch per block, not per particle
         s_sum = np.empty(6)
+        u_sum = np.empty(3)
         for w in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if ints[KIND, w] == WALL:
-                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, any_solid)
+                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid)
 
 
 @inline
-def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, any_solid):
+def is_free_slip(real, w):
+    """Whether wall particle w is a free-slip wall facing a solid (it has a wall_normal)."""
+    return real[WALL_NORMAL, w] != 0.0 or real[WALL_NORMAL + 1, w] != 0.0 or real[WALL_NORMAL + 2, w] != 0.0
+
+
+@inline
+def _reflect(real, w):
+    """Deviatoric stress s of wall particle w <- R s R, R = I - 2 n n (n its wall_normal):
+    (R s R)_kl = s_kl - 2 n_k a_l - 2 a_k n_l + 4 q n_k n_l with a = s n, q = n . s n."""
+    n0, n1, n2 = real[WALL_NORMAL, w], real[WALL_NORMAL + 1, w], real[WALL_NORMAL + 2, w]
+    sxx, syy, szz = real[SDEV, w], real[SDEV + 1, w], real[SDEV + 2, w]
+    sxy, sxz, syz = real[SDEV + 3, w], real[SDEV + 4, w], real[SDEV + 5, w]
+    a0 = sxx * n0 + sxy * n1 + sxz * n2
+    a1 = sxy * n0 + syy * n1 + syz * n2
+    a2 = sxz * n0 + syz * n1 + szz * n2
+    q4 = 4.0 * (a0 * n0 + a1 * n1 + a2 * n2)
+    real[SDEV, w] = sxx - 4.0 * n0 * a0 + q4 * n0 * n0
+    real[SDEV + 1, w] = syy - 4.0 * n1 * a1 + q4 * n1 * n1
+    real[SDEV + 2, w] = szz - 4.0 * n2 * a2 + q4 * n2 * n2
+    real[SDEV + 3, w] = sxy - 2.0 * (n0 * a1 + a0 * n1) + q4 * n0 * n1
+    real[SDEV + 4, w] = sxz - 2.0 * (n0 * a2 + a0 * n2) + q4 * n0 * n2
+    real[SDEV + 5, w] = syz - 2.0 * (n1 * a2 + a1 * n2) + q4 * n1 * n2
+
+
+@inline
+def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid):
     """One wall particle's pressure, deviatoric stress, viscous velocity, density and mass."""
     xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
     n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
     w_sum = p_sum = w_best = 0.0
     mat = ints[MAT, w]
-    vx = vy = vz = 0.0
+    vx = vy = vz = nx = ny = nz = 0.0
     s_sum[:] = 0.0
+    u_sum[:] = 0.0
     for rr in range(n_ranges):
         for f in range(ranges[0, rr], ranges[1, rr]):
             if ints[KIND, f] != DYNAMIC:
@@ -63,18 +115,38 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, any_solid)
             vx += real[VEL, f] * wgt
             vy += real[VEL + 1, f] * wgt
             vz += real[VEL + 2, f] * wgt
+            nx -= dx * wgt
+            ny -= dy * wgt
+            nz -= dz * wgt
+            for k in range(3):
+                u_sum[k] += (real[POS + k, f] - real[POS0 + k, f]) * wgt
             if any_solid and table[ints[MAT, f], IS_SOLID] > 0.0:
                 for k in range(6):
                     s_sum[k] += real[SDEV + k, f] * wgt
     solid = table[mat, IS_SOLID] > 0.0
     for k in range(6):
         real[SDEV + k, w] = s_sum[k] / w_sum if solid and w_sum > 0.0 else 0.0
+    norm = np.sqrt(nx * nx + ny * ny + nz * nz)
+    slip = solid and ints[WALLCOND, w] == FREE_SLIP and norm > 0.0
+    normal = (nx / norm, ny / norm, nz / norm) if slip else (0.0, 0.0, 0.0)
+    v_n = (vx * normal[0] + vy * normal[1] + vz * normal[2]) / w_sum if slip else 0.0
+    u_n = (u_sum[0] * normal[0] + u_sum[1] * normal[1] + u_sum[2] * normal[2]) / w_sum if slip else 0.0
+    for k in range(3):
+        real[WALL_NORMAL + k, w] = normal[k]
+        real[BDISP + k, w] = u_sum[k] / w_sum - u_n * normal[k] if slip else 0.0
+    if slip:
+        _reflect(real, w)
     if w_sum > 0.0:
         real[PRES, w] = p_sum / w_sum if solid else max(p_sum / w_sum, 0.0)  # never pulls water
         real[RHO, w] = density_at_pressure(real[PRES, w], 0.0, table[mat])
-        real[VBC, w] = -vx / w_sum
-        real[VBC + 1, w] = -vy / w_sum
-        real[VBC + 2, w] = -vz / w_sum
+        if slip:  # the tangential part of v~, seen by the solid
+            real[VBC, w] = vx / w_sum - v_n * normal[0]
+            real[VBC + 1, w] = vy / w_sum - v_n * normal[1]
+            real[VBC + 2, w] = vz / w_sum - v_n * normal[2]
+        else:  # -v~: no slip (2 v_w - v~ with v_w = 0), seen by water's viscosity
+            real[VBC, w] = -vx / w_sum
+            real[VBC + 1, w] = -vy / w_sum
+            real[VBC + 2, w] = -vz / w_sum
     else:
         real[PRES, w] = 0.0
         real[RHO, w] = table[mat, RHO0]

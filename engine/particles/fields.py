@@ -69,7 +69,13 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("displacement_gradient_next", 9, np.float64, "-", False, False),
     FieldDef("velocity_gradient", 9, np.float64, "1/s", False, False),
     FieldDef("xsph_velocity", 3, np.float64, "m/s", False, False),  # XSPH correction to the drift
-    FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),  # wall velocity seen by viscosity
+    # wall velocity seen by a neighbour: by water's viscosity at a no-slip wall (-v~, Adami et al. 2012), by a
+    # solid at a free-slip wall (the tangential part of v~); engine.boundaries.walls
+    FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),
+    # of a free-slip wall particle facing a solid (engine.boundaries.walls), 0 elsewhere: its unit normal
+    # (towards the solid) and the displacement it shows the solid (the tangential part of the mean u~)
+    FieldDef("wall_normal", 3, np.float64, "-", False, False),
+    FieldDef("boundary_displacement", 3, np.float64, "m", False, False),
     FieldDef("material_id", 1, np.int32, "-", True),
     FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC, WALL, INFLOW or OUTFLOW
     FieldDef("failed", 1, np.int32, "-", True),
@@ -139,6 +145,8 @@ DISP_GRAD_NEXT = ROW["displacement_gradient_next"]
 VEL_GRAD = ROW["velocity_gradient"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
+WALL_NORMAL = ROW["wall_normal"]
+BDISP = ROW["boundary_displacement"]
 MAT = ROW["material_id"]
 KIND = ROW["kind"]
 FAILED = ROW["failed"]

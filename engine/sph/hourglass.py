@@ -27,7 +27,8 @@ small where it acts. Failed particles (debris) take none of it.
 from __future__ import annotations
 
 from engine._jit import inline
-from engine.particles.fields import DISP_GRAD, POS0
+from engine.boundaries.walls import is_free_slip
+from engine.particles.fields import BDISP, DISP_GRAD, POS, POS0
 
 # hg[] slots: sum K du_ij (3), the displacement gradient sum -V_j u_ij (x) grad W (9, row-major)
 FORCE, GRAD_U = 0, 3
@@ -39,14 +40,31 @@ ETA2 = 0.01  # the Morris regulariser 0.01 h^2, in units of h^2
 def add_pair(hg, real, i, j, wall_j, vol_j, r2, h, dx, dy, dz, gx, gy, gz):
     """Add pair (i, j) to the sums (x_ij = x_i - x_j, grad_i W given); a wall j takes i's gradient."""
     k = 2.0 * vol_j * (dx * gx + dy * gy + dz * gz) / (r2 + ETA2 * h * h)
-    rel_x = (dx, dy, dz)
-    rel_u = (dx - (real[POS0, i] - real[POS0, j]), dy - (real[POS0 + 1, i] - real[POS0 + 1, j]),
-             dz - (real[POS0 + 2, i] - real[POS0 + 2, j]))
+    ux, uy, uz = (dx - (real[POS0, i] - real[POS0, j]), dy - (real[POS0 + 1, i] - real[POS0 + 1, j]),
+                  dz - (real[POS0 + 2, i] - real[POS0 + 2, j]))
+    other = j
+    if wall_j:  # i's own gradient; a free-slip wall shows the displacement u~_t (engine.boundaries.walls)
+        other = i
+        if is_free_slip(real, j):
+            ux, uy, uz = (real[POS, i] - real[POS0, i] - real[BDISP, j],
+                          real[POS + 1, i] - real[POS0 + 1, i] - real[BDISP + 1, j],
+                          real[POS + 2, i] - real[POS0 + 2, i] - real[BDISP + 2, j])
+    rel_u = (ux, uy, uz)
     grad_w = (gx, gy, gz)
-    other = i if wall_j else j
     for a in range(3):
-        mean_h_x = 0.0
         for b in range(3):
-            mean_h_x += 0.5 * (real[DISP_GRAD + 3 * a + b, i] + real[DISP_GRAD + 3 * a + b, other]) * rel_x[b]
             hg[GRAD_U + 3 * a + b] -= vol_j * rel_u[a] * grad_w[b]
-        hg[FORCE + a] += k * (rel_u[a] - mean_h_x)
+    du_x = ux - _mean_gradient_dot(real, i, other, 0, dx, dy, dz)
+    du_y = uy - _mean_gradient_dot(real, i, other, 1, dx, dy, dz)
+    du_z = uz - _mean_gradient_dot(real, i, other, 2, dx, dy, dz)
+    hg[FORCE] += k * du_x
+    hg[FORCE + 1] += k * du_y
+    hg[FORCE + 2] += k * du_z
+
+
+@inline
+def _mean_gradient_dot(real, i, j, a, dx, dy, dz):
+    """Row a of (H_i + H_j) x_ij / 2."""
+    row = DISP_GRAD + 3 * a
+    return 0.5 * ((real[row, i] + real[row, j]) * dx + (real[row + 1, i] + real[row + 1, j]) * dy
+                  + (real[row + 2, i] + real[row + 2, j]) * dz)

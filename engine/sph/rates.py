@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from engine._jit import inline, pair_kernel, prange
+from engine.boundaries import walls
 from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
 from engine.materials.table import HOURGLASS, IS_SOLID, POROSITY, SHEAR, SOUND
@@ -43,6 +44,7 @@ from engine.particles.fields import (
     RHO,
     SATDEG,
     SDEV,
+    VBC,
     VEL,
     VEL_GRAD,
     WALL,
@@ -144,6 +146,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
             gx, gy, gz = f * dx, f * dy, f * dz
             vx, vy, vz = vxi - real[VEL, j], vyi - real[VEL + 1, j], vzi - real[VEL + 2, j]
             wall_j = ints[KIND, j] == WALL
+            if wall_j and solid_i and walls.is_free_slip(real, j):  # the velocity it shows a solid
+                vx, vy, vz = vxi - real[VBC, j], vyi - real[VBC + 1, j], vzi - real[VBC + 2, j]
             cls = pairs.pair_class(classes, ints, i, j, wall_j)
             row_j = row_i if wall_j else table[ints[MAT, j]]
             rho_j, m_j = real[RHO, j], real[MASS, j]  # walls: set from their extrapolated pressure

@@ -32,7 +32,9 @@ COARSEN = {  # example -> factor on its particle_spacing [-]
     "pulsed_jet_2d": 2.0,  # 0.2 mm: 5 particles across the slug
     "pulsed_jet_3d": 2.0,  # 0.25 mm: 4 across the slug, the coarsest its spec accepts (the physics is a long test)
 }
-SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=8, width=3)}  # 2.5x the example's dx, walls moved
+SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=8, width=3),  # 2.5x the example's dx, walls moved
+           # already at the coarsest spacing the spec accepts: a 4 x 4 x 2 mm block instead of 20 x 20 x 6 mm
+           "waterjet_paper_3d": ["rock_width=0.004", "rock_depth=0.002", "absorbing_thickness=0.0005"]}
 
 
 def coarse_spec(name: str):
