@@ -18,6 +18,8 @@ import numpy as np
 import pytest
 
 from engine.integrate.simulation import Simulation
+from engine.particles.fields import DYNAMIC, ROW
+from engine.particles.particle_set import set_field
 from engine.scenarios import build
 from engine.spec.models import AbsorbingLayer, BoxBody, CustomSpec, WallBox
 from engine.spec.presets import preset
@@ -90,3 +92,57 @@ def test_bare_wall_reflects(references):
 def test_stiff_layer_reflects(references):
     """A layer ten times too stiff (k = 30) acts as a clamped end: measured 40 % (k = 1, too soft: 25 %)."""
     assert _reflected(references, LONG, thickness=20 * DX, strength=30.0) > 0.05
+
+
+# Oblique incidence: a plane P pulse at ANGLE to the layer's normal. A strip of the block (width `pulse`
+# along d = (cos ANGLE, sin ANGLE), 6 mm long across it) starts at V0 along d: it splits into two P pulses of
+# V0 / 2 running along +d and -d (Graff 1975, §2.1, d'Alembert); the +d one meets the face x = OBLIQUE_LENGTH
+# at ANGLE and its reflection runs back up-left into x < OBLIQUE_READ by OBLIQUE_T. The -d pulse leaves through
+# the block's free left and bottom faces alike in every run. Control: the face 40 mm further away.
+ANGLE = np.radians(30.0)
+OBLIQUE_LENGTH, OBLIQUE_HALF_HEIGHT, OBLIQUE_READ, OBLIQUE_T = 0.02, 0.012, 0.016, 1.2e-5  # [m], [s]
+STRIP_CENTRE, STRIP_HALF_LENGTH = (0.006, -0.006), 0.003  # [m]
+
+
+def _oblique_energy_fraction(pulse, layers=(), wall=False, length=OBLIQUE_LENGTH) -> float:
+    """Kinetic energy in x < OBLIQUE_READ at OBLIQUE_T over the strip's initial kinetic energy."""
+    rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    pad = 3 * DX
+    walls = [WallBox(lower=(length, -OBLIQUE_HALF_HEIGHT - pad), upper=(length + pad, OBLIQUE_HALF_HEIGHT + pad))]
+    spec = CustomSpec(
+        dimension=2, particle_spacing=DX, end_time=OBLIQUE_T, output_interval=OBLIQUE_T, gravity=0.0,
+        materials={"rock": rock}, absorbing_layers=list(layers), walls=walls if wall else [],
+        bodies=[BoxBody(material="rock", lower=(0.0, -OBLIQUE_HALF_HEIGHT), upper=(length, OBLIQUE_HALF_HEIGHT))])
+    state = build(spec)
+    b, n = state.buffers, state.n
+    rel = b.real[ROW["position"]:ROW["position"] + 3, :n].T[:, [0, 2]] - np.array(STRIP_CENTRE)
+    d = np.array([np.cos(ANGLE), np.sin(ANGLE)])
+    strip = (np.abs(rel @ d) < pulse / 2) & (np.abs(rel @ np.array([-d[1], d[0]])) < STRIP_HALF_LENGTH)
+    strip &= b.ints[ROW["kind"], :n] == DYNAMIC
+    velocity = np.zeros((n, 3))
+    velocity[strip] = V0 * np.array([d[0], 0.0, d[1]])
+    set_field(b.real, b.ints, "velocity", velocity)
+    sim = Simulation(state)
+    sim.initialise()
+    m, v = sim.field("mass"), sim.field("velocity")
+    e0 = 0.5 * float(np.sum(m * np.sum(v ** 2, axis=1)))
+    sim.advance_to(OBLIQUE_T)
+    m, v, x = sim.field("mass"), sim.field("velocity"), sim.field("position")[:, 0]
+    return 0.5 * float(np.sum((m * np.sum(v ** 2, axis=1))[x < OBLIQUE_READ])) / e0
+
+
+@pytest.mark.parametrize("pulse", [SHORT * 2, LONG * 2], ids=["short_pulse", "long_pulse"])
+def test_wall_backed_layer_lets_an_oblique_pulse_out(pulse):
+    """30 deg incidence on the wall-backed 1 mm layer, pulses of 1.2 mm (6 dx) and 4 mm: reflected energy
+    R = (E_layer - E_control) / (E_free - E_control) within 5 % (the issue's tolerance). Measured: -2.0 % and
+    -4.4 % (below the control: the layer also takes the source's other waves, from the strip's ends and the
+    surfaces, that reach the face by OBLIQUE_T, which the control's far face does not see); the free face
+    returns 0.023 and 0.036 of the strip's energy into the read region over the control's 0.044 and 0.128
+    (most of the read region's energy is the source's own, not the reflection)."""
+    control = _oblique_energy_fraction(pulse, length=OBLIQUE_LENGTH + 0.04)
+    free = _oblique_energy_fraction(pulse)
+    assert free - control > 0.01, (control, free)  # the free face's reflection is there to be absorbed
+    layer = [AbsorbingLayer(axis="x", side="upper", face=OBLIQUE_LENGTH, thickness=LAYER)]
+    reflected = (_oblique_energy_fraction(pulse, layer, wall=True) - control) / (free - control)
+    print(f"pulse {pulse * 1e3:.1f} mm: control {control:.4f}, free {free:.4f}, reflected {100 * reflected:.2f} %")
+    assert abs(reflected) < 0.05

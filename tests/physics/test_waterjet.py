@@ -60,7 +60,10 @@ def test_outputs_are_complete(base, tmp_path_factory):
                    "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
                    "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
                    "(600 of 1200 rock particles, the crater reaches the bottom: wall_steepness 1.0), "
-                   "unlike the sustained-jet craters of the paper's figures")
+                   "unlike the sustained-jet craters of the paper's figures. Nor on the paper-sized 3D example "
+                   "waterjet_paper_3d (20 mm block, 100 us; dx 0.25 / 0.2 mm): the current critical strain "
+                   "0.0031 grows a bowl (depth/diameter 0.39 / 0.43, wall_steepness 0.85 / 0.87), the "
+                   "travel distance 6 um fails only the impact zone (a pit 0 / 2 cells deep)")
 def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
     """Paper 000 Figs. 6-7: depth/diameter(critical strain) > depth/diameter(travel distance).
 
