@@ -45,13 +45,17 @@ def _kinetic_energy_fraction(striker, layers=(), wall=False, length=LENGTH, velo
         bodies=[BoxBody(material="rock", lower=(-striker, -HALF_HEIGHT), upper=(0.0, HALF_HEIGHT),
                         velocity=velocity),
                 BoxBody(material="rock", lower=(0.0, -HALF_HEIGHT), upper=(length, HALF_HEIGHT))])
-    sim = Simulation(build(spec))
+    return _kinetic_energy_read(Simulation(build(spec)), T_READ, READ_UPTO)
+
+
+def _kinetic_energy_read(sim, t_read, read_upto) -> float:
+    """Kinetic energy in x < read_upto at t_read over the initial kinetic energy of `sim`."""
     sim.initialise()
     m, v = sim.field("mass"), sim.field("velocity")
     e0 = 0.5 * float(np.sum(m * np.sum(v ** 2, axis=1)))
-    sim.advance_to(T_READ)
+    sim.advance_to(t_read)
     m, v, x = sim.field("mass"), sim.field("velocity"), sim.field("position")[:, 0]
-    return 0.5 * float(np.sum((m * np.sum(v ** 2, axis=1))[x < READ_UPTO])) / e0
+    return 0.5 * float(np.sum((m * np.sum(v ** 2, axis=1))[x < read_upto])) / e0
 
 
 @pytest.fixture(scope="module")
@@ -122,13 +126,7 @@ def _oblique_energy_fraction(pulse, layers=(), wall=False, length=OBLIQUE_LENGTH
     velocity = np.zeros((n, 3))
     velocity[strip] = V0 * np.array([d[0], 0.0, d[1]])
     set_field(b.real, b.ints, "velocity", velocity)
-    sim = Simulation(state)
-    sim.initialise()
-    m, v = sim.field("mass"), sim.field("velocity")
-    e0 = 0.5 * float(np.sum(m * np.sum(v ** 2, axis=1)))
-    sim.advance_to(OBLIQUE_T)
-    m, v, x = sim.field("mass"), sim.field("velocity"), sim.field("position")[:, 0]
-    return 0.5 * float(np.sum((m * np.sum(v ** 2, axis=1))[x < OBLIQUE_READ])) / e0
+    return _kinetic_energy_read(Simulation(state), OBLIQUE_T, OBLIQUE_READ)
 
 
 @pytest.mark.parametrize("pulse", [SHORT * 2, LONG * 2], ids=["short_pulse", "long_pulse"])
