@@ -98,6 +98,7 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
     vx = vy = vz = nx = ny = nz = 0.0
     s_sum[:] = 0.0
     u_sum[:] = 0.0
+    slip_wall = any_solid and ints[WALLCOND, w] == FREE_SLIP  # normal and displacement needed
     for rr in range(n_ranges):
         for f in range(ranges[0, rr], ranges[1, rr]):
             if ints[KIND, f] != DYNAMIC:
@@ -115,11 +116,12 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
             vx += real[VEL, f] * wgt
             vy += real[VEL + 1, f] * wgt
             vz += real[VEL + 2, f] * wgt
-            nx -= dx * wgt
-            ny -= dy * wgt
-            nz -= dz * wgt
-            for k in range(3):
-                u_sum[k] += (real[POS + k, f] - real[POS0 + k, f]) * wgt
+            if slip_wall:
+                nx -= dx * wgt
+                ny -= dy * wgt
+                nz -= dz * wgt
+                for k in range(3):
+                    u_sum[k] += (real[POS + k, f] - real[POS0 + k, f]) * wgt
             if any_solid and table[ints[MAT, f], IS_SOLID] > 0.0:
                 for k in range(6):
                     s_sum[k] += real[SDEV + k, f] * wgt
@@ -127,7 +129,7 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
     for k in range(6):
         real[SDEV + k, w] = s_sum[k] / w_sum if solid and w_sum > 0.0 else 0.0
     norm = np.sqrt(nx * nx + ny * ny + nz * nz)
-    slip = solid and ints[WALLCOND, w] == FREE_SLIP and norm > 0.0
+    slip = solid and slip_wall and norm > 0.0
     normal = (nx / norm, ny / norm, nz / norm) if slip else (0.0, 0.0, 0.0)
     v_n = (vx * normal[0] + vy * normal[1] + vz * normal[2]) / w_sum if slip else 0.0
     u_n = (u_sum[0] * normal[0] + u_sum[1] * normal[1] + u_sum[2] * normal[2]) / w_sum if slip else 0.0

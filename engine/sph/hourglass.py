@@ -20,14 +20,15 @@ with the corrected velocity gradient L in velocity_gradient), brought to the new
 dH/dt = (I - H) L (field displacement_gradient: no read-write race). Read one step late instead, H lags by
 dt L and the residual takes dt v_ij, a hidden viscosity zeta G dt / rho: a freely ringing bar lost 7.8 % of
 its energy over five transits that way. A wall neighbour takes i's own gradient (one-sided, still exact for
-a linear field). For the zig-zag the stiffness gives a frequency of about sqrt(8 zeta) c_S / dx; the artificial viscosity damps it. Its stored energy,
+a linear field) and the displacement it shows (engine.boundaries.walls: 0, or u~_t at a free-slip wall).
+For the zig-zag the stiffness gives a frequency of about sqrt(8 zeta) c_S / dx; the artificial viscosity
+damps it. Its stored energy,
 1/2 zeta G sum V_i V_j K du^2 / 2, is not counted in the energy totals: it is zero for smooth fields and
 small where it acts. Failed particles (debris) take none of it.
 """
 from __future__ import annotations
 
 from engine._jit import inline
-from engine.boundaries.walls import is_free_slip
 from engine.particles.fields import BDISP, DISP_GRAD, POS, POS0
 
 # hg[] slots: sum K du_ij (3), the displacement gradient sum -V_j u_ij (x) grad W (9, row-major)
@@ -40,15 +41,15 @@ ETA2 = 0.01  # the Morris regulariser 0.01 h^2, in units of h^2
 def add_pair(hg, real, i, j, wall_j, vol_j, r2, h, dx, dy, dz, gx, gy, gz):
     """Add pair (i, j) to the sums (x_ij = x_i - x_j, grad_i W given); a wall j takes i's gradient."""
     k = 2.0 * vol_j * (dx * gx + dy * gy + dz * gz) / (r2 + ETA2 * h * h)
-    ux, uy, uz = (dx - (real[POS0, i] - real[POS0, j]), dy - (real[POS0 + 1, i] - real[POS0 + 1, j]),
-                  dz - (real[POS0 + 2, i] - real[POS0 + 2, j]))
     other = j
-    if wall_j:  # i's own gradient; a free-slip wall shows the displacement u~_t (engine.boundaries.walls)
+    if wall_j:  # i's own gradient and the wall's boundary_displacement (0 unless free slip)
         other = i
-        if is_free_slip(real, j):
-            ux, uy, uz = (real[POS, i] - real[POS0, i] - real[BDISP, j],
-                          real[POS + 1, i] - real[POS0 + 1, i] - real[BDISP + 1, j],
-                          real[POS + 2, i] - real[POS0 + 2, i] - real[BDISP + 2, j])
+        ux, uy, uz = (real[POS, i] - real[POS0, i] - real[BDISP, j],
+                      real[POS + 1, i] - real[POS0 + 1, i] - real[BDISP + 1, j],
+                      real[POS + 2, i] - real[POS0 + 2, i] - real[BDISP + 2, j])
+    else:
+        ux, uy, uz = (dx - (real[POS0, i] - real[POS0, j]), dy - (real[POS0 + 1, i] - real[POS0 + 1, j]),
+                      dz - (real[POS0 + 2, i] - real[POS0 + 2, j]))
     rel_u = (ux, uy, uz)
     grad_w = (gx, gy, gz)
     for a in range(3):

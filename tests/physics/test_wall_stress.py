@@ -102,7 +102,8 @@ def test_side_walls_confine_without_shear(side_walled_column):
     in the row means of the rows 8 dx above the floor to 8 dx below the top (tolerance: the issue's 5 %; the
     floor's and the free surface's kernel truncation move it more within about three supports, 8 dx), and the
     weight carried by the column, not by the walls: the row mean of sigma_zz within 6 % of -rho g (H - z) in
-    the same rows. Measured: the ratio's row means within 1.3-2.1 %, its worst cell 2-12 % off (the cells next to
+    the same rows (6 % is set from the measurement below, not from the issue, whose 2 % the periodic layer
+    above checks). Measured: the ratio's row means within 1.3-2.1 %, its worst cell 2-12 % off (the cells next to
     walls, highest near the top); sigma_zz -2.9 to -5.5 %, a uniform offset of 8-11 Pa (about rho g dx / 2). The
     offset comes from the corners where the walls' top meets the free surface: with the side walls ending 3 dx
     below the top instead, sigma_zz is -1.8 to -2.5 % in these rows (no offset left: the gradient is 2 % short,
