@@ -11,6 +11,14 @@ LS-DYNA, which paper 001 uses, calls it "effective stress"):
   a threshold artefact, not a property of the rock;
 - arrival, peak-time rule: the time of the point's peak (parabolic interpolation); on the surface line it
   follows the Rayleigh wave, the largest surface motion;
+- arrival, waveform rule: the time of the reference point's largest vertical particle acceleration plus
+  the delay that best aligns the point's vertical acceleration with the reference's (the maximum of their cross-correlation, resolved to
+  a twentieth of a sample); the reference is the line's first point at `fit_from` or beyond. It compares
+  whole waveforms, so it neither reads a level (the threshold rules) nor one sample that a slowly varying
+  load can hold (the peak-time rule), and the rate drops the quasi-static part of the load. It is exact for a
+  shape that travels unchanged. The rock's artificial viscosity spreads the compressive front ahead of the
+  wave as it travels, which moves the threshold crossings forward; a delay between whole waveforms moves
+  about a fifth as much (tests/unit/test_waves.py: +5.6 % against +27 %);
 - propagation speed: 1 / slope of the least-squares line of arrival time against distance, with its R^2,
   over the points at least `fit_from` from the impact point; null where R^2 < MIN_SPEED_R2 (no front
   crosses the line: e.g. the wave has not arrived, or a steady load holds the points at their peak);
@@ -39,6 +47,8 @@ from engine.io.wave_plots import plot_waves
 from engine.particles.fields import DYNAMIC
 
 SIGNAL = "rock_von_mises"
+WAVEFORM = "velocity_z"  # the waveform rule correlates the rate of this quantity (vertical acceleration)
+UPSAMPLE = 20  # the waveform rule's delay resolution: a twentieth of the sample interval
 MIN_SPEED_R2 = 0.5  # a line explaining less than half the arrival times' variance is no travelling front
 LINE_QUANTITIES = ("rock_von_mises", "rock_max_principal", "rock_pressure", "rock_sigma_zz", "velocity_x",
                    "velocity_z")
@@ -77,6 +87,20 @@ def peak_times(t: np.ndarray, signals: np.ndarray) -> np.ndarray:
             out.append(float(t[k] + shift * (t[k + 1] - t[k - 1]) / 2.0))
         else:
             out.append(float(t[k]))
+    return np.array(out)
+
+
+def waveform_delays(t: np.ndarray, series: np.ndarray, reference: int) -> np.ndarray:
+    """Per column of series (n_t, n_points): the delay [s] maximising the cross-correlation of its time
+    derivative with that of column `reference`, on a grid UPSAMPLE times finer than the samples."""
+    fine = np.linspace(t[0], t[-1], (len(t) - 1) * UPSAMPLE + 1)
+    rates = np.gradient(np.nan_to_num(series, nan=0.0), t, axis=0)
+    ref = np.interp(fine, t, rates[:, reference])
+    step = fine[1] - fine[0]
+    out = []
+    for column in rates.T:
+        correlation = np.correlate(np.interp(fine, t, column), ref, "full")
+        out.append((int(np.argmax(correlation)) - (len(fine) - 1)) * step if np.any(column) else np.nan)
     return np.array(out)
 
 
@@ -121,13 +145,17 @@ def line_signals(table: np.ndarray, col: dict[str, int], line: str, n_points: in
     return table[:, [col[f"{line}_{k:03d}_{quantity}"] for k in range(n_points)]]
 
 
-def analyse_line(t: np.ndarray, distance: np.ndarray, signals: np.ndarray, spec) -> dict:
-    """Arrivals by the three rules, speeds, peaks and attenuation of one line (module docstring)."""
+def analyse_line(t: np.ndarray, distance: np.ndarray, signals: np.ndarray, vertical_velocity: np.ndarray,
+                 spec) -> dict:
+    """Arrivals by the four rules, speeds, peaks and attenuation of one line (module docstring)."""
     w = spec.waves
     fit = distance >= spec.resolved_fit_from
+    reference = int(np.argmax(fit)) if fit.any() else 0
+    acceleration = np.gradient(np.nan_to_num(vertical_velocity[:, [reference]], nan=0.0), t, axis=0)
     rules = {"peak_fraction": arrival_peak_fraction(t, signals, w.arrival_fraction),
              "first_motion": arrival_first_motion(t, signals, w.first_motion_level),
-             "peak_time": peak_times(t, signals)}
+             "peak_time": peak_times(t, signals),
+             "waveform": peak_times(t, np.abs(acceleration))[0] + waveform_delays(t, vertical_velocity, reference)}
     peak = np.nanmax(np.nan_to_num(signals, nan=0.0), axis=0)
     out: dict = {"distance_m": distance.tolist(), "peak_effective_stress_pa": peak.tolist()}
     for name, arrival in rules.items():
@@ -217,7 +245,8 @@ def pulsed_jet_metrics(spec, sim, rows: list[list[float]], columns: list[str], o
                    "rock_wave_speeds": resolved["rock_wave_speeds"]}
     signals = {name: line_signals(table, col, name, len(line["distance_m"]), SIGNAL) for name, line in lines.items()}
     for name, line in lines.items():
-        waves[name] = analyse_line(t, np.asarray(line["distance_m"]), signals[name], spec)
+        vertical = line_signals(table, col, name, len(line["distance_m"]), WAVEFORM)
+        waves[name] = analyse_line(t, np.asarray(line["distance_m"]), signals[name], vertical, spec)
     water = table[:, col["impact_water_pressure"]]
     hammer = resolved["water_hammer"]
     measured = float(np.nanmax(water)) if np.isfinite(water).any() else float("nan")

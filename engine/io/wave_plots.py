@@ -17,7 +17,8 @@ from engine.particles.fields import WALL
 MPA, US, MM = 1e-6, 1e6, 1e3
 FRONTS = (("peak_fraction", "w", "--", "front, peak-fraction rule"),
           ("first_motion", "#ffd000", ":", "front, first-motion rule"),
-          ("peak_time", "#00e0ff", "-.", "peak, peak-time rule (surface: Rayleigh)"))
+          ("peak_time", "#00e0ff", "-.", "peak, peak-time rule"),
+          ("waveform", "#7dff6a", "-", "waveform rule (vertical acceleration)"))
 
 
 def time_space(png: Path, t, signals: dict, lines: dict, waves: dict) -> Path:

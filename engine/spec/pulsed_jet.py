@@ -27,10 +27,12 @@ class SlugSpec(Frozen):
     leading_edge: Literal["flat", "hemispherical"] = Field(
         "flat", description="Shape of the front that meets the rock: 'flat' (a cylinder; its first contact "
         "is the 1D water hammer) or 'hemispherical' (a half sphere of the slug's radius, part of `length`).")
-    standoff: float = Field(3.0e-4, ge=0, description="Distance from the first slug's leading edge to the rock "
-                            "surface at t = 0 [m] (the flight before it is not simulated); 0: in contact at t = 0 "
-                            "(its front layer one lattice spacing above the rock's top layer). Water and rock interact "
-                            "from one kernel support (2.6 dx) apart, so a slug in flight loads the rock over 2.6 dx / v.")
+    standoff: float = Field(0.0, ge=0, description="Distance from the first slug's leading edge to the rock "
+                            "surface at t = 0 [m] (the flight before it is not simulated); 0 (default): first contact "
+                            "at t = 0, the front layer one lattice spacing above the rock's top layer, the water hammer's "
+                            "Riemann problem. Water and rock interact from one kernel support (2.6 dx) apart, so a slug "
+                            "in flight is braked over its last ~1.6 dx before contact and its hammer is cushioned "
+                            "(measured in 2D at dx = 0.1 mm, 0.2 mm standoff: -36 % at 100 m/s, -11 % at 200 m/s).")
 
     @property
     def resolved_gap(self) -> float:
@@ -82,7 +84,8 @@ class PulsedJetSpec(ScenarioBase):
 
     scenario: Literal["pulsed_jet"] = "pulsed_jet"
     DEFAULT_METRICS: ClassVar[tuple[str, ...]] = (
-        "scenario.waves.axis.speed_peak_fraction_m_s", "scenario.waves.surface.speed_peak_time_m_s",
+        "scenario.waves.axis.speed_waveform_m_s", "scenario.waves.axis.speed_peak_fraction_m_s",
+        "scenario.waves.surface.speed_waveform_m_s",
         "scenario.waves.water_hammer.measured_peak_pa", "scenario.waves.influence_area_m2", "run.wall_time_s")
     particle_spacing: float = Field(1.0e-4, gt=0, description="Lattice spacing dx [m].")
     end_time: float = Field(4.0e-6, gt=0, description="Simulated time to reach [s].")

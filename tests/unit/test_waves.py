@@ -11,6 +11,7 @@ from engine.analysis.waves import (
     full_width_half_maximum,
     peak_times,
     speed_fit,
+    waveform_delays,
 )
 
 C = 4000.0  # pulse speed [m/s]
@@ -41,6 +42,26 @@ def test_first_motion_rule_makes_speed_grow_with_amplitude():
     assert strong > weak * 1.02
     never = arrival_first_motion(T, pulse(np.full(len(D), 1e5)), level)
     assert np.isnan(never).all()
+
+
+def _spreading_step(growth: float) -> np.ndarray:
+    """(n_t, n_d) stress rising at D / C, its rise time growing with distance by `growth` [s] on the leading
+    side only (the rock's artificial viscosity acts in compression), then decaying, on a quasi-static ramp."""
+    lag = T[:, None] - 2e-7 - D[None, :] / C
+    width = 3e-8 + growth * (D[None, :] / D[-1])
+    step = np.where(lag < 0, np.exp(-0.5 * (lag / width) ** 2), 1.0) * np.exp(-np.clip(lag, 0, None) / 3e-7)
+    return 1e7 * step + 1e12 * np.clip(lag, 0, None)
+
+
+def test_waveform_rule_is_exact_for_a_travelling_shape_and_less_misled_by_a_spreading_front():
+    # a shape that travels unchanged (on a load ramp the rate turns into a constant): delays give C within
+    # 0.5 %; a front spreading ahead by 0.15 us over the line: the peak-fraction rule runs 27 % ahead, the
+    # waveform rule 5.6 % (measured here), under a quarter of that
+    assert speed_fit(D, waveform_delays(T, _spreading_step(0.0), 0))["speed_m_s"] == pytest.approx(C, rel=5e-3)
+    spreading = _spreading_step(1.5e-7)
+    waveform = speed_fit(D, waveform_delays(T, spreading, 0))["speed_m_s"] / C - 1.0
+    threshold = speed_fit(D, arrival_peak_fraction(T, spreading, 0.1))["speed_m_s"] / C - 1.0
+    assert threshold > 0.2 and 0.0 < waveform < 0.25 * threshold
 
 
 def test_attenuation_fits_recover_power_and_exponential_laws():
