@@ -9,9 +9,11 @@ from engine.spec.materials import ElasticMaterial, FailureSpec, FluidMaterial, M
 def _hard_rock(name: str, *, density: float, young_modulus: float, poisson_ratio: float, tensile: float,
                note: str) -> dict[str, Any]:
     """A linear elastic rock for the stress-wave comparison of paper 001 (which does not tabulate its rocks):
-    generic handbook values, flagged L (literature value to verify), no failure by default."""
+    generic handbook values, flagged L (literature value to verify), no failure by default. The artificial
+    stress is off: at epsilon = 0.3 it slows every elastic wave by about 3 % (tests/physics/test_elastic_waves.py),
+    and the hourglass control holds these short stress-wave runs without it."""
     material = ElasticMaterial(density=density, young_modulus=young_modulus, poisson_ratio=poisson_ratio,
-                               av_alpha=2.5, av_beta=2.5)
+                               av_alpha=2.5, av_beta=2.5, artificial_stress=0.0)
     c_p = (material.bulk_modulus + 4.0 * material.shear_modulus / 3.0) ** 0.5 / density ** 0.5
     return {
         "material": material,
@@ -22,7 +24,8 @@ def _hard_rock(name: str, *, density: float, young_modulus: float, poisson_ratio
         "sources": {k: "generic handbook value (flag L: verify before quantitative use)"
                     for k in ("density", "young_modulus", "poisson_ratio")}
                    | {"av_alpha": "paper 000 §2.4", "av_beta": "paper 000 §2.4",
-                      "artificial_stress": "Gray, Monaghan & Swift 2001 (epsilon = 0.3)"},
+                      "artificial_stress": "off (Gray, Monaghan & Swift 2001's epsilon = 0.3 slows elastic waves "
+                                           "by ~3 %: tests/physics/test_elastic_waves.py)"},
         "tensile_strength_pa": tensile,
         "flags": {"density": "L", "young_modulus": "L", "poisson_ratio": "L", "tensile_strength_pa": "L"},
     }

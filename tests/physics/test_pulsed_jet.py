@@ -46,8 +46,8 @@ def limestone_200(warm_engine, tmp_path_factory):
 
 def test_p_wave_front_travels_at_the_p_wave_speed(granite_100, granite_200):
     # waveform rule (engine.analysis.waves: delays of the vertical acceleration), axis from 1 mm to 5.9 mm;
-    # 3 % is the tolerance. Measured: 4668 m/s at 100 m/s (-1.9 %), 4690 m/s at 200 m/s (-1.4 %), against
-    # 4758 m/s; R^2 1.000 (30 m/s: +0.3 %; limestone at 200 m/s: 3735 vs 3721 m/s, +0.4 %)
+    # 3 % is the tolerance. Measured: 4683 m/s at 100 m/s (-1.6 %), 4719 m/s at 200 m/s (-0.8 %), against
+    # 4758 m/s; R^2 1.000 (30 m/s: +0.5 %; limestone at 200 m/s: 3766 vs 3721 m/s, +1.2 %)
     for waves in (granite_100, granite_200):
         c_p = waves["rock_wave_speeds"]["p_wave_m_s"]
         assert waves["axis"]["speed_waveform_m_s"] == pytest.approx(c_p, rel=0.03)
@@ -56,8 +56,8 @@ def test_p_wave_front_travels_at_the_p_wave_speed(granite_100, granite_200):
 
 def test_threshold_rules_run_ahead_and_one_grows_with_the_jet(granite_100, granite_200):
     # The rock's artificial viscosity spreads the compressive front ahead of the wave as it travels, so the
-    # threshold rules read it early at depth: measured peak-fraction +27.9 / +27.5 % and first-motion
-    # 5824 / 6078 m/s (+22 / +28 %) at 100 / 200 m/s. The absolute-level
+    # threshold rules read it early at depth: measured peak-fraction +28.1 / +27.7 % and first-motion
+    # 5823 / 6077 m/s (+22 / +28 %) at 100 / 200 m/s. The absolute-level
     # (first-motion) rule's "speed" also grows with the jet while the waveform rule's does not: the paper's
     # "propagation speed increases with jet velocity" is the rule's, not the rock's (README, Pulsed jet).
     slow, fast = granite_100["axis"], granite_200["axis"]
@@ -68,7 +68,12 @@ def test_threshold_rules_run_ahead_and_one_grows_with_the_jet(granite_100, grani
     assert fast["speed_waveform_m_s"] == pytest.approx(slow["speed_waveform_m_s"], rel=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason="measured with the waveform rule (vertical acceleration), surface line 1-3.9 mm: 2196 m/s at 100 m/s and 2175 m/s at 200 m/s against c_R = 2521 m/s (-12.9 / -13.7 %, R^2 0.998); at dx = 0.05 mm (200 m/s) -8.6 %, so it converges with resolution but slowly; the peak-time rule finds no front (R^2 0.09 at 200 m/s), the stagnation load holding the near points at their peak. Cause not found")
+@pytest.mark.xfail(strict=True, reason="measured with the waveform rule (vertical acceleration), surface line 1-3.9 mm: "
+                   "2248 m/s at 100 m/s and 2241 m/s at 200 m/s against c_R = 2521 m/s (-10.8 / -11.1 %, R^2 0.998); "
+                   "-8.6 % at dx = 0.05 mm (200 m/s, with the artificial stress then on). The surface pulse of a 1 mm "
+                   "slug is about 10 dx long, and the model's Rayleigh mode runs -15 % at 10 dx, -4.6 % at 20 dx and "
+                   "-1.3 % at 40 dx (tests/physics/test_elastic_waves.py): SPH dispersion. The peak-time rule gives "
+                   "2485 m/s (-1.4 %, R^2 0.96) at 100 m/s but no front at 200 m/s (R^2 0.05)")
 def test_surface_wave_travels_at_the_rayleigh_speed(granite_100, granite_200):
     for waves in (granite_100, granite_200):
         c_r = waves["rock_wave_speeds"]["rayleigh_m_s"]
@@ -80,8 +85,8 @@ def test_water_hammer_of_the_two_impedances(granite_30, granite_100, granite_200
     # s = 2 for Tait water (engine.scenarios.pulsed_jet.water_hammer): its acoustic limit Z = rho c holds
     # while the water's particle-velocity jump u_p << c0 (at 200 m/s u_p = 179 m/s, and the shock speed is
     # 24 % above c0). 10 %: the tolerance. Measured, against the shock-corrected / acoustic values:
-    # 30 m/s 42.8 MPa vs 41.0 / 39.7 (+4.4 / +7.8 %), 100 m/s 151.5 vs 146.4 / 132.5 (+3.4 / +14 %),
-    # 200 m/s 332.9 vs 319.5 / 264.9 (+4.2 / +26 %). A slug landing from 0.2 mm of flight (slug.standoff) is
+    # 30 m/s 42.8 MPa vs 41.0 / 39.7 (+4.2 / +7.6 %), 100 m/s 151.4 vs 146.4 / 132.5 (+3.4 / +14 %),
+    # 200 m/s 333.1 vs 319.5 / 264.9 (+4.3 / +26 %). A slug landing from 0.2 mm of flight (slug.standoff) is
     # cushioned by the kernel-wide approach: 93 MPa at 100 m/s (-36 %), 283 MPa at 200 m/s (-11 %)
     for waves in (granite_30, granite_100, granite_200):
         hammer = waves["water_hammer"]
@@ -98,8 +103,8 @@ def test_load_duration_is_of_the_order_of_radius_over_sound_speed(granite_200):
 
 def test_influence_area_and_test_point_stress_grow_with_jet_velocity(granite_100, granite_200):
     # paper 001: influence area and mean effective stress of a test particle increase with jet velocity;
-    # measured area (2D: a width) above 10 MPa 10.8 mm at 100 m/s, 11.6 mm at 200 m/s (volume 58 vs 87 mm^2);
-    # test-point means axis_1mm 21.4 vs 44.6, axis_3mm 12.9 vs 27.1, oblique_2mm 14.4 vs 30.4 MPa
+    # measured area (2D: a width) above 10 MPa 10.6 mm at 100 m/s, 11.6 mm at 200 m/s (volume 59 vs 88 mm^2);
+    # test-point means axis_1mm 20.8 vs 43.5, axis_3mm 12.5 vs 26.3, oblique_2mm 13.8 vs 29.1 MPa
     assert granite_200["influence_area_m2"] > granite_100["influence_area_m2"] > 0.0
     assert granite_200["influence_volume_m3"] > granite_100["influence_volume_m3"]
     for name in ("axis_1mm", "axis_3mm", "oblique_2mm"):
@@ -107,7 +112,8 @@ def test_influence_area_and_test_point_stress_grow_with_jet_velocity(granite_100
                 > 1.5 * granite_100["test_points"][name]["mean_effective_stress_pa"])
 
 
-@pytest.mark.xfail(strict=True, reason="measured mean effective stress granite 44.6 vs limestone 47.6 MPa (axis, 1 mm) and 27.1 vs 27.1 MPa (3 mm), with water hammers of 332.9 vs 317.0 MPa: granite's hammer is the larger, as the impedances say, but its loading-window mean is not; the presets differ in stiffness and density only")
+@pytest.mark.xfail(strict=True, reason="measured mean effective stress granite 43.5 vs limestone 46.3 MPa (axis, 1 mm) and 26.3 vs "
+                   "26.6 MPa (3 mm), with water hammers of 333.1 vs 317.1 MPa: granite's hammer is the larger, as the impedances say, but its loading-window mean is not; the presets differ in stiffness and density only")
 def test_granite_carries_more_stress_than_limestone(granite_200, limestone_200):
     # paper 001: granite shows the greatest mean effective stress (presets: handbook values, flagged L)
     for name in ("axis_1mm", "axis_3mm"):
@@ -115,7 +121,8 @@ def test_granite_carries_more_stress_than_limestone(granite_200, limestone_200):
                 > limestone_200["test_points"][name]["mean_effective_stress_pa"])
 
 
-@pytest.mark.xfail(strict=True, reason="measured exponential rate 386 1/m at 100 m/s and 384 1/m at 200 m/s (power-law exponent 1.17 at both; 388 1/m at 30 m/s), axis line 1-5.9 mm: the rock is linear elastic and the slug is in contact, so the response scales with v and its attenuation does not depend on the load")
+@pytest.mark.xfail(strict=True, reason="measured exponential rate 391 1/m at 100 m/s and 388 1/m at 200 m/s (power-law exponent "
+                   "1.19 and 1.18; 393 1/m at 30 m/s), axis line 1-5.9 mm: the rock is linear elastic and the slug is in contact, so the response scales with v and its attenuation does not depend on the load")
 def test_attenuation_rate_grows_with_jet_velocity(granite_100, granite_200):
     # paper 001: the attenuation rate of the stress wave increases with jet velocity ("increases": by 5 % or more)
     assert (granite_200["axis"]["attenuation"]["exponential_rate_per_m"]
@@ -133,19 +140,20 @@ def granite_3d(warm_engine, tmp_path_factory):
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="measured with the waveform rule, axis 1-5.9 mm: 4530 m/s vs 4758 m/s (-4.8 %, "
-                   "R^2 1.000). On the axis of a circular load the rim's edge wave follows the front by "
-                   "(sqrt(z^2 + a^2) - z) / c_P, under 25 ns here, so the two merge in the smoothed pulse and its shape "
-                   "changes with depth; the sigma_zz peak (not a rule of the code) runs at +0.5 %")
+@pytest.mark.xfail(strict=True, reason="measured with the waveform rule, axis 1-5.9 mm: 4539 m/s vs 4758 m/s (-4.6 %, "
+                   "R^2 1.000; -4.8 % with the artificial stress on). On the axis of a circular load the rim's edge "
+                   "wave follows the front by (sqrt(z^2 + a^2) - z) / c_P, under 25 ns here, so the axial pulse is a "
+                   "few dx long, where SPH waves run slow (shear -9.2 % at 10 dx: test_elastic_waves.py); the "
+                   "sigma_zz peak (not a rule of the code) runs at +0.5 %")
 def test_3d_p_wave_speed(granite_3d):
     c_p = granite_3d["rock_wave_speeds"]["p_wave_m_s"]
     assert granite_3d["axis"]["speed_waveform_m_s"] == pytest.approx(c_p, rel=0.03)
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="measured with the waveform rule: 1883 m/s vs c_R = 2521 m/s "
-                   "(-25 %, R^2 0.99; surface line 1-2.9 mm); the von Mises peak-time rule +9.5 % (R^2 0.93). As in 2D (-13.7 %), the "
-                   "surface waves run slow at this resolution")
+@pytest.mark.xfail(strict=True, reason="measured with the waveform rule: 1926 m/s vs c_R = 2521 m/s "
+                   "(-23.6 %, R^2 0.99; surface line 1-2.9 mm); the von Mises peak-time rule +17.9 % (R^2 0.92). As "
+                   "in 2D (-11 %), the surface pulse is too short for dx = 0.125 mm (SPH dispersion)")
 def test_3d_surface_wave_speed(granite_3d):
     c_r = granite_3d["rock_wave_speeds"]["rayleigh_m_s"]
     assert granite_3d["surface"]["speed_waveform_m_s"] == pytest.approx(c_r, rel=0.05)
