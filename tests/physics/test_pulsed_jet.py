@@ -70,7 +70,8 @@ def test_threshold_rules_run_ahead_and_one_grows_with_the_jet(granite_100, grani
 
 @pytest.mark.xfail(strict=True, reason="measured with the waveform rule (vertical acceleration), surface line 1-3.9 mm: "
                    "2248 m/s at 100 m/s and 2241 m/s at 200 m/s against c_R = 2521 m/s (-10.8 / -11.1 %, R^2 0.998); "
-                   "-8.6 % at dx = 0.05 mm (200 m/s, with the artificial stress then on). The surface pulse of a 1 mm "
+                   "-6.8 % at dx = 0.05 mm, and -4.3 % at dx = 0.025 mm on a smaller block (8 x 6 mm, line 1-2.5 mm; -17.8 % "
+                   "there at 0.1 mm; its axis reads +3.5 %). The surface pulse of a 1 mm "
                    "slug is about 10 dx long, and the model's Rayleigh mode runs -15 % at 10 dx, -4.6 % at 20 dx and "
                    "-1.3 % at 40 dx (tests/physics/test_elastic_waves.py): SPH dispersion. The peak-time rule gives "
                    "2485 m/s (-1.4 %, R^2 0.96) at 100 m/s but no front at 200 m/s (R^2 0.05)")
