@@ -9,16 +9,17 @@ LS-DYNA, which paper 001 uses, calls it "effective stress"):
 - arrival, first-motion rule: the first time the signal exceeds the absolute level `first_motion_level`.
   A stronger wave crosses a fixed level earlier in its rise, so this rule's "speed" grows with the load:
   a threshold artefact, not a property of the rock;
-- arrival, peak-time rule: the time of the point's peak (parabolic interpolation); on the surface line it
-  follows the Rayleigh wave, the largest surface motion;
+- arrival, peak-time rule: the time of the point's peak (parabolic interpolation). Meant to follow the
+  Rayleigh wave, the largest surface motion, on the surface line; a steady load can hold a point at its
+  peak, and then the line shows no front;
 - arrival, waveform rule: the time of the reference point's largest vertical particle acceleration plus
-  the delay that best aligns the point's vertical acceleration with the reference's (the maximum of their cross-correlation, resolved to
-  a twentieth of a sample); the reference is the line's first point at `fit_from` or beyond. It compares
-  whole waveforms, so it neither reads a level (the threshold rules) nor one sample that a slowly varying
-  load can hold (the peak-time rule), and the rate drops the quasi-static part of the load. It is exact for a
-  shape that travels unchanged. The rock's artificial viscosity spreads the compressive front ahead of the
-  wave as it travels, which moves the threshold crossings forward; a delay between whole waveforms moves
-  about a fifth as much (tests/unit/test_waves.py: +5.6 % against +27 %);
+  the delay that best aligns the point's vertical acceleration with the reference's (the maximum of their
+  cross-correlation, resolved to a twentieth of a sample); the reference is the line's first point at
+  `fit_from` or beyond. It compares whole waveforms, so it neither reads a level (the threshold rules) nor
+  one sample that a slowly varying load can hold (the peak-time rule), and the rate drops the quasi-static
+  part of the load. It is exact for a shape that travels unchanged. The rock's artificial viscosity spreads
+  the compressive front ahead of the wave as it travels, which moves the threshold crossings forward; a
+  delay between whole waveforms moves about a fifth as much (tests/unit/test_waves.py: +5.6 % against +27 %);
 - propagation speed: 1 / slope of the least-squares line of arrival time against distance, with its R^2,
   over the points at least `fit_from` from the impact point; null where R^2 < MIN_SPEED_R2 (no front
   crosses the line: e.g. the wave has not arrived, or a steady load holds the points at their peak);
@@ -90,17 +91,19 @@ def peak_times(t: np.ndarray, signals: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
-def waveform_delays(t: np.ndarray, series: np.ndarray, reference: int) -> np.ndarray:
-    """Per column of series (n_t, n_points): the delay [s] maximising the cross-correlation of its time
-    derivative with that of column `reference`, on a grid UPSAMPLE times finer than the samples."""
+def waveform_arrivals(t: np.ndarray, series: np.ndarray, reference: int) -> np.ndarray:
+    """Per column of series (n_t, n_points): the time [s] of column `reference`'s largest |rate| plus the
+    delay maximising the cross-correlation of the column's time derivative with the reference's, on a grid
+    UPSAMPLE times finer than the samples (NaN for a column that never moves)."""
     fine = np.linspace(t[0], t[-1], (len(t) - 1) * UPSAMPLE + 1)
     rates = np.gradient(np.nan_to_num(series, nan=0.0), t, axis=0)
     ref = np.interp(fine, t, rates[:, reference])
+    anchor = peak_times(t, np.abs(rates[:, [reference]]))[0]
     step = fine[1] - fine[0]
     out = []
     for column in rates.T:
         correlation = np.correlate(np.interp(fine, t, column), ref, "full")
-        out.append((int(np.argmax(correlation)) - (len(fine) - 1)) * step if np.any(column) else np.nan)
+        out.append(anchor + (int(np.argmax(correlation)) - (len(fine) - 1)) * step if np.any(column) else np.nan)
     return np.array(out)
 
 
@@ -151,11 +154,10 @@ def analyse_line(t: np.ndarray, distance: np.ndarray, signals: np.ndarray, verti
     w = spec.waves
     fit = distance >= spec.resolved_fit_from
     reference = int(np.argmax(fit)) if fit.any() else 0
-    acceleration = np.gradient(np.nan_to_num(vertical_velocity[:, [reference]], nan=0.0), t, axis=0)
     rules = {"peak_fraction": arrival_peak_fraction(t, signals, w.arrival_fraction),
              "first_motion": arrival_first_motion(t, signals, w.first_motion_level),
              "peak_time": peak_times(t, signals),
-             "waveform": peak_times(t, np.abs(acceleration))[0] + waveform_delays(t, vertical_velocity, reference)}
+             "waveform": waveform_arrivals(t, vertical_velocity, reference)}
     peak = np.nanmax(np.nan_to_num(signals, nan=0.0), axis=0)
     out: dict = {"distance_m": distance.tolist(), "peak_effective_stress_pa": peak.tolist()}
     for name, arrival in rules.items():

@@ -11,7 +11,7 @@ from engine.analysis.waves import (
     full_width_half_maximum,
     peak_times,
     speed_fit,
-    waveform_delays,
+    waveform_arrivals,
 )
 
 C = 4000.0  # pulse speed [m/s]
@@ -57,9 +57,9 @@ def test_waveform_rule_is_exact_for_a_travelling_shape_and_less_misled_by_a_spre
     # a shape that travels unchanged (on a load ramp the rate turns into a constant): delays give C within
     # 0.5 %; a front spreading ahead by 0.15 us over the line: the peak-fraction rule runs 27 % ahead, the
     # waveform rule 5.6 % (measured here), under a quarter of that
-    assert speed_fit(D, waveform_delays(T, _spreading_step(0.0), 0))["speed_m_s"] == pytest.approx(C, rel=5e-3)
+    assert speed_fit(D, waveform_arrivals(T, _spreading_step(0.0), 0))["speed_m_s"] == pytest.approx(C, rel=5e-3)
     spreading = _spreading_step(1.5e-7)
-    waveform = speed_fit(D, waveform_delays(T, spreading, 0))["speed_m_s"] / C - 1.0
+    waveform = speed_fit(D, waveform_arrivals(T, spreading, 0))["speed_m_s"] / C - 1.0
     threshold = speed_fit(D, arrival_peak_fraction(T, spreading, 0.1))["speed_m_s"] / C - 1.0
     assert threshold > 0.2 and 0.0 < waveform < 0.25 * threshold
 
