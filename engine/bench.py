@@ -5,12 +5,14 @@ Cases
   water column 1.228 x 1.0 x 0.55 m, dx = 0.02 m, h = 1.3 dx, c0 = 10 sqrt(2 g 0.55)), three wall layers,
   about 170,000 particles; also reports the wall time to simulate 0.02 s (time to solution).
 - block_1m: a 100^3 block of water (1,000,000 particles) falling freely.
+- block_4m: the same at 160^3 (4,096,000 particles; not in the default set: memory and size scaling).
 - waterjet_3d: water + rock + failure, the 3D quarter-model waterjet of the shipped example
   waterjet_saturated_3d without its pore water (30 MPa jet, dry Kimachi sandstone, tensile criterion).
 - elastic_block_3d: solid only, two Kimachi sandstone blocks (8 x 8 x 4 mm each, dx = 0.2 mm, 64,000
   particles) meeting at 2 m/s: every pair is a solid pair (stress, velocity gradient, artificial stress).
 Each case and thread count runs in its own process, so peak memory is per case and the JIT cache is warm
-(a warm-up process compiles first).
+(a warm-up process compiles first). `--profile` times each phase of a step alone instead (its first run
+compiles each phase's kernel as an entry point of its own, a few minutes, cached after).
 """
 from __future__ import annotations
 
@@ -20,7 +22,8 @@ import subprocess
 import sys
 import time
 
-CASES = ("dam_break_3d", "block_1m", "waterjet_3d", "elastic_block_3d")
+CASES = ("dam_break_3d", "block_1m", "waterjet_3d", "elastic_block_3d", "block_4m")
+DEFAULT_CASES = CASES[:4]
 DAM_BREAK_SIMULATED_S = 0.02
 
 
@@ -36,14 +39,15 @@ def case_spec(case: str):
             "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [1.228, 1.0, 0.55]}],
             "walls": [{"shape": "tank", "inner_lower": [0.0, 0.0, 0.0], "inner_upper": [3.22, 1.0, 1.0]}],
             "domain": {"lower": [-0.2, -0.2, -0.2], "upper": [3.42, 1.2, 1.6]}})
-    if case == "block_1m":
+    if case in ("block_1m", "block_4m"):
+        side = 1.0 if case == "block_1m" else 1.6  # [m] at dx = 0.01 m: 100^3 or 160^3 particles
         return parse_spec({
-            "title": "1,000,000-particle falling water block", "dimension": 3, "particle_spacing": 0.01,
-            "end_time": 1.0, "output_interval": 1.0,
+            "title": f"{round(side / 0.01) ** 3:,}-particle falling water block", "dimension": 3,
+            "particle_spacing": 0.01, "end_time": 1.0, "output_interval": 1.0,
             "materials": {"water": {"model": "fluid", "sound_speed": 20.0}},
-            "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [1.0, 1.0, 1.0],
+            "bodies": [{"shape": "box", "lower": [0.0, 0.0, 0.0], "upper": [side, side, side],
                         "velocity": [0.0, 0.0, -0.5]}],
-            "domain": {"lower": [-0.3, -0.3, -1.0], "upper": [1.3, 1.3, 1.3]}})
+            "domain": {"lower": [-0.3, -0.3, -1.0], "upper": [side + 0.3, side + 0.3, side + 0.3]}})
     if case == "waterjet_3d":
         return parse_spec({
             "title": "Waterjet on dry Kimachi sandstone, 3D quarter model", "scenario": "waterjet", "dimension": 3,
@@ -74,7 +78,7 @@ def measure(case: str, steps: int | None) -> dict:
     sim = Simulation(build(case_spec(case)))
     sim.initialise()
     sim.advance_to(1.0, max_steps=1)  # compiled code loaded, caches warm
-    steps0, pairs0, t0 = sim.steps, sim.pairs, sim.time
+    steps0, pairs0, sorts0, t0 = sim.steps, sim.pairs, sim.sorts, sim.time
     started = time.perf_counter()
     if case == "dam_break_3d" and steps is None:
         sim.advance_to(t0 + DAM_BREAK_SIMULATED_S)
@@ -85,14 +89,75 @@ def measure(case: str, steps: int | None) -> dict:
     taken = sim.steps - steps0
     out = {"case": case, "particles": n, "steps": taken, "threads": thread_count(),
            "particle_steps_per_s": n * taken / wall, "pair_interactions_per_s": (sim.pairs - pairs0) / wall,
-           "pairs_per_particle": (sim.pairs - pairs0) / max(n * taken, 1), "peak_rss_mb": peak_memory_mb(),
+           "pairs_per_particle": (sim.pairs - pairs0) / max(n * taken, 1), "cell_sorts": sim.sorts - sorts0,
+           "peak_rss_mb": peak_memory_mb(),
            "wall_s": wall, "simulated_s": sim.time - t0}
     return out
 
 
+def profile(case: str, repeats: int = 5) -> dict:
+    """Wall time per call [s] of each phase of a step, each kernel run `repeats` times on the case's state after
+    20 steps (the cell sort with its images; dt = 0 where a phase steps), beside the whole step's wall time
+    over as many steps."""
+    from engine.boundaries.walls import extrapolate_walls_pairwise
+    from engine.integrate import loop
+    from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
+    from engine.integrate.simulation import Simulation
+    from engine.integrate.timestep import stable_dt
+    from engine.materials.update import update_material_state_pointwise
+    from engine.scenarios import build
+    from engine.sph.neighbours import moved_beyond
+    from engine.sph.rates import compute_rates_pairwise
+
+    sim = Simulation(build(case_spec(case)))
+    sim.initialise()
+    sim.advance_to(1.0, max_steps=20)  # a waterjet's contact develops over its first steps
+    b, grid, table, classes, prm, geo = sim._args()
+    n = sim.count
+    phases = {
+        "cell sort": lambda: loop._neighbours(b.real, b.ints, n, b, grid, prm, geo, sim.counters),
+        "skin check": lambda: moved_beyond(b.real, b.sorted_position, n, 0.5 * prm.skin),
+        "pressure": lambda: update_pressure_pointwise(b.real, b.ints, n, table, b.art_stress),
+        "walls": lambda: extrapolate_walls_pairwise(b.real, b.ints, n, grid, table, prm, b.dynamic_before),
+        "pair rates": lambda: compute_rates_pairwise(b.real, b.ints, n, grid, table, classes, b.art_stress, prm),
+        "kicks": lambda: (kick_drift_pointwise(b.real, b.ints, n, 0.0), kick_pointwise(b.real, b.ints, n, 0.0)),
+        "material update": lambda: update_material_state_pointwise(b.real, b.ints, n, table, sim.time, 0.0),
+        "time step": lambda: stable_dt(b.real, b.ints, n, table, prm, b.flags),
+    }
+    out = {"case": case, "particles": n}
+    for name, call in phases.items():
+        call()
+        started = time.perf_counter()
+        for _ in range(repeats):
+            call()
+        out[name] = (time.perf_counter() - started) / repeats
+    steps0, sorts0 = sim.steps, sim.sorts
+    started = time.perf_counter()
+    sim.advance_to(1.0, max_steps=repeats)
+    out["whole step"] = (time.perf_counter() - started) / max(sim.steps - steps0, 1)
+    out["sorts per step"] = (sim.sorts - sorts0) / max(sim.steps - steps0, 1)
+    return out
+
+
+def run_profile(cases: list[str] | None, as_json: bool) -> int:
+    """Print each case's phase times (ms per call and share of the whole step)."""
+    for case in cases or ["dam_break_3d"]:
+        row = profile(case)
+        if as_json:
+            print(json.dumps(row), flush=True)
+            continue
+        whole = row["whole step"]
+        print(f"{case}: {row['particles']} particles, whole step {whole * 1e3:.1f} ms "
+              f"({row['sorts per step']:.2f} sorts per step)")
+        for name, value in row.items():
+            if name not in ("case", "particles", "whole step", "sorts per step"):
+                print(f"  {name:<16}{value * 1e3:9.2f} ms {100 * value / whole:6.1f} %", flush=True)
+    return 0
+
+
 def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | None, as_json: bool) -> int:
     """Run every case at every thread count, each in a fresh process; print a table or JSON lines."""
-    cases = cases or list(CASES)
+    cases = cases or list(DEFAULT_CASES)
     threads = threads or [1, 2]
     for case in cases:
         case_spec(case)  # validates the name

@@ -32,12 +32,15 @@ def _parser() -> argparse.ArgumentParser:
     ex.add_argument("--write", type=Path, metavar="FILE")
     presets = sub.add_parser("presets", help="print the material presets with their sources (a table)")
     presets.add_argument("--json", action="store_true", help="the presets as JSON instead")
-    sub.add_parser("warmup", help="compile the Numba kernels once (about a minute) so later runs start at once")
+    sub.add_parser("warmup", help="compile the Numba kernels once (minutes) so later runs start at once")
     bench = sub.add_parser("bench", help="measure particle-steps per second and memory")
     bench.add_argument("--json", action="store_true", help="one JSON object per case and thread count")
-    bench.add_argument("--case", action="append", help="dam_break_3d, block_1m, waterjet_3d, elastic_block_3d (repeatable; default all)")
+    bench.add_argument("--case", action="append", help="dam_break_3d, block_1m, waterjet_3d, elastic_block_3d, "
+                       "block_4m (repeatable; default all but block_4m)")
     bench.add_argument("--steps", type=int, help="steps per case (default: 0.02 s simulated / 20 steps)")
     bench.add_argument("--threads", type=int, action="append", help="thread counts (default 1 and 2)")
+    bench.add_argument("--profile", action="store_true", help="time each phase of a step instead (this process's "
+                       "threads; default case dam_break_3d)")
     for name in FORWARDED:
         sub.add_parser(name, help=f"{name} (see jetsph {name} --help)", add_help=False)
     return parser
@@ -111,7 +114,7 @@ class _Reporter:
                   file=sys.stderr, flush=True)
 
     def _compiling(self) -> None:
-        message = "compiling kernels (first run only, about a minute; `jetsph warmup` does it ahead)"
+        message = "compiling kernels (first run only, several minutes; `jetsph warmup` does it ahead)"
         if self.bar is not None:
             self.bar.set_description("compiling kernels")
             self.bar.refresh()
@@ -194,7 +197,9 @@ def main(argv: list[str] | None = None) -> int:
         from engine.warmup import main as warmup
         return warmup()
     if args.command == "bench":
-        from engine.bench import run_bench
+        from engine.bench import run_bench, run_profile
+        if args.profile:
+            return run_profile(cases=args.case, as_json=args.json)
         return run_bench(cases=args.case, steps=args.steps, threads=args.threads, as_json=args.json)
     return EXIT_INVALID
 

@@ -178,7 +178,7 @@ def _simulate(spec: ScenarioBase, out_dir: Path, started: float, watch: CompileW
             "steps": sim.steps, "simulated_time_s": sim.time, "wall_time_s": wall,
             "compile_s": watch.compile_s,
             "particle_steps_per_s": state.n * sim.steps / stepping if stepping > 0 else 0.0,
-            "pair_interactions": sim.pairs, "peak_rss_mb": peak_memory_mb(),
+            "pair_interactions": sim.pairs, "cell_sorts": sim.sorts, "peak_rss_mb": peak_memory_mb(),
             "binding_dt_limit": sim.binding_limit, "last_dt_s": float(sim.clock[1]),
             "threads": thread_count(),
         },

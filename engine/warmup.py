@@ -1,7 +1,7 @@
 """`jetsph warmup`: compile the engine's Numba kernels once (into the on-disk cache) by running a few steps
 of two tiny scenarios, a custom tank and a coarse waterjet, which between them call every kernel. Later
-runs then load the kernels instead of compiling them for about a minute. Shows a progress line while it
-compiles; a warm cache makes it a few seconds."""
+runs then load the kernels instead of compiling them (about 11 minutes on this project's 2-core machine).
+Shows a progress line while it compiles; a warm cache makes it a few seconds."""
 from __future__ import annotations
 
 import os
@@ -36,7 +36,7 @@ class _Ticker:
         while not self.done.is_set():
             if self.compiling.wait(0.5) and not self.done.wait(1.0 if self.tty else TICK_S):
                 end = "\r" if self.tty else "\n"
-                self.stream.write(f"compiling kernels (first run only, about a minute) ... "
+                self.stream.write(f"compiling kernels (first run only, several minutes) ... "
                                   f"{time.monotonic() - self.started:.0f} s{end}")
                 self.stream.flush()
 

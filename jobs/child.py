@@ -6,7 +6,7 @@ It dies with its parent: the kernel sends SIGKILL when the supervisor's thread t
 It holds an exclusive lock on the job folder while it runs, so an attempt started after a stalled
 worker lost its lease waits for the stale attempt to end instead of writing the same files at once.
 A SIGTERM during start-up ends it cleanly at once, as interrupted: before the run has started (imports,
-the folder lock) nothing was written, so it just exits; while Numba compiles (a minute, with no stop
+the folder lock) nothing was written, so it just exits; while Numba compiles (minutes, with no stop
 check in between) it interrupts the compilation, and the engine closes what it wrote as for Ctrl-C.
 
 An engine exception is reported to the user as its type and message only (job error and log.txt); the

@@ -29,7 +29,7 @@ class WorkerSettings(BaseSettings):
                                   "it has before it is killed [s].")
     render: bool = Field(True, description="Render images/*.png for each job.")
     warmup: bool = Field(True, description="Compile the engine's kernels (jetsph warmup) when the workers "
-                         "start, before they take the first job, instead of in the first job (about a minute).")
+                         "start, before they take the first job, instead of in the first job (several minutes on a fresh install).")
     animation: bool = Field(False, description="Also render images/animation.gif (one frame per snapshot) "
                             "for every job; one job asks for it with POST /v1/jobs?animation=true.")
     dask_scheduler: str | None = Field(None, description="Address of a Dask scheduler (tcp://host:port) to run "

@@ -40,7 +40,7 @@ class JobProgress(BaseModel):
     wall_s: float = Field(description="Wall time of the current attempt [s].")
     phase: Literal["starting", "compiling", "stepping"] | None = Field(
         None, description="What a running attempt is doing: 'starting' (process start-up, loading compiled "
-        "kernels), 'compiling' (Numba compiling the kernels, about a minute on a fresh install; time and "
+        "kernels), 'compiling' (Numba compiling the kernels, several minutes on a fresh install; time and "
         "step stay 0 meanwhile), 'stepping' (time steps); null when not running.")
 
 
@@ -158,5 +158,5 @@ class Health(BaseModel):
     workers: int = Field(description="Workers seen recently (in-process or `jetsph worker`).")
     kernels: Literal["compiling", "ready", "failed", "unknown"] | None = Field(
         None, description="The in-process workers' engine kernels: 'compiling' while the start-up warm-up "
-        "runs (jobs wait queued meanwhile, about a minute on a fresh install), 'ready', 'failed' (the first "
+        "runs (jobs wait queued meanwhile, several minutes on a fresh install), 'ready', 'failed' (the first "
         "job compiles them), 'unknown' (no warm-up); null without in-process workers.")

@@ -48,7 +48,7 @@ def interpolate_probes(real, ints, grid, probes, table, prm, out):
         ranges = np.empty((2, 25), dtype=np.int64)
         solid = np.zeros(7)  # w-weighted s (6 components) and p of solid particles
         x, y, z = probes[k, 0], probes[k, 1], probes[k, 2]
-        n_ranges = neighbour_rows(x, y, z, grid, prm.support, ranges)
+        n_ranges = neighbour_rows(x, y, z, grid, prm.search_radius, ranges)
         wsum = p = vx = vy = vz = w_fluid = p_fluid = w_solid = 0.0
         for rr in range(n_ranges):
             for j in range(ranges[0, rr], ranges[1, rr]):

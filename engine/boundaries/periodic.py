@@ -2,8 +2,9 @@
 and every particle within the kernel support of a face gets an image shifted by the period beyond the
 opposite face (same velocity and stress), so sums across the faces see the continued flow.
 
-Images are rebuilt every step after the sort, like the symmetry ghosts (engine.boundaries.symmetry), and
-carry ghost_plane = first_index + k for periodic axis k. Axes are applied in order over particles and
+Images are built after each sort and refreshed between sorts like the symmetry ghosts
+(engine.boundaries.symmetry, engine.boundaries.ghosts), and carry ghost_plane = first_index + k for periodic
+axis k. Axes are applied in order over particles and
 earlier images, so two periodic axes also produce the corner images.
 """
 from __future__ import annotations
@@ -12,8 +13,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from engine._jit import parallel_kernel, prange, serial
-from engine.boundaries.symmetry import append_copy
+from engine import errors
+from engine._jit import inline, parallel_kernel, prange, serial
+from engine.boundaries.symmetry import copy_as_ghost
 from engine.particles.fields import GPLANE, KIND, OUTFLOW, POS, POS0
 
 
@@ -48,9 +50,18 @@ def wrap_periodic(real, ints, n, periodic):
             real[POS0 + a, i] += shift
 
 
+@inline
+def shift_into(real, ints, src, dst, ghost_index, a, shift):
+    """Write the image of particle src shifted by `shift` [m] along axis a into slot dst."""
+    copy_as_ghost(real, ints, src, dst, ghost_index)
+    real[POS + a, dst] += shift
+    real[POS0 + a, dst] += shift
+
+
 @serial
-def add_periodic_images(real, ints, n, periodic, support, first_index, flags):
-    """Append the images of particles within `support` of a periodic face; returns the new count."""
+def add_periodic_images(real, ints, n, periodic, reach, first_index, sources, flags):
+    """Append the images of particles within `reach` [m] of a periodic face (sources[g] <- the slot image g
+    was copied from); returns the new count."""
     axis, lower, upper = periodic.axis, periodic.lower, periodic.upper
     total = n
     for k in range(axis.size):
@@ -61,15 +72,12 @@ def add_periodic_images(real, ints, n, periodic, support, first_index, flags):
             if ints[KIND, i] == OUTFLOW:
                 continue
             x = real[POS + a, i]
-            if x - lower[k] < support:
-                shift = period
-            elif upper[k] - x <= support:
-                shift = -period
-            else:
-                continue
-            if not append_copy(real, ints, i, total, first_index + k, flags):
-                return total
-            real[POS + a, total] += shift
-            real[POS0 + a, total] += shift
-            total += 1
+            for shift in (period, -period):  # near the lower face, near the upper one (both in a short period)
+                if (x - lower[k] < reach) if shift > 0.0 else (upper[k] - x <= reach):
+                    if total >= real.shape[1]:
+                        flags[errors.CAPACITY] = 1
+                        return total
+                    shift_into(real, ints, i, total, first_index + k, a, shift)
+                    sources[total] = i
+                    total += 1
     return total

@@ -1,9 +1,13 @@
-"""Symmetry planes by mirror ghosts: every particle within the kernel support of a plane gets a mirror
-image (position reflected, normal velocity and the shear stresses with one normal index negated).
+"""Symmetry planes by mirror ghosts: every particle near a plane gets a mirror image (position reflected,
+normal velocity and the shear stresses with one normal index negated). A ghost of a wall particle is the
+mirror of its source after the wall pass (engine.boundaries.walls), not a wall extrapolated on its own: the
+ghosts reach only so far from the plane, so its own neighbourhood would be cut off where its source's is not
+(a ghost wall's pressure differed by 2.4 % between two ghost reaches; tests/unit/test_skin.py).
 
-Ghosts are rebuilt every step after the sort; a ghost keeps its source's kind and carries the plane's
-index in ghost_plane. Planes are applied in order over particles and earlier ghosts, so two planes
-(quarter models) also produce the corner images.
+Ghosts are built after each sort for every particle within the search radius of a plane (support + skin,
+engine.sph.neighbours) and refreshed from their sources in place between sorts (engine.boundaries.ghosts); a
+ghost keeps its source's kind and carries the plane's index in ghost_plane. Planes are applied in order over
+particles and earlier ghosts, so two planes (quarter models) also produce the corner images.
 """
 from __future__ import annotations
 
@@ -13,7 +17,20 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, serial
-from engine.particles.fields import DISP_GRAD, GPLANE, KIND, OUTFLOW, POS, POS0, SDEV, VBC, VEL, XSPH
+from engine.particles.fields import (
+    BDISP,
+    DISP_GRAD,
+    GPLANE,
+    KIND,
+    OUTFLOW,
+    POS,
+    POS0,
+    SDEV,
+    VBC,
+    VEL,
+    WALL_NORMAL,
+    XSPH,
+)
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
 _FLIP_A = (3, 3, 4)
@@ -34,21 +51,33 @@ def symmetry_planes(planes: list[tuple[int, float]]) -> SymmetryPlanes:
 
 
 @inline
-def append_copy(real, ints, src, dst, ghost_index, flags):
-    """Copy particle src into slot dst as a ghost of index ghost_index; False (and the capacity flag) when
-    the buffers are full."""
-    if dst >= real.shape[1]:
-        flags[errors.CAPACITY] = 1
-        return False
+def copy_as_ghost(real, ints, src, dst, ghost_index):
+    """Copy particle src into slot dst as a ghost of index ghost_index."""
     real[:, dst] = real[:, src]
     ints[:, dst] = ints[:, src]
     ints[GPLANE, dst] = ghost_index
-    return True
+
+
+@inline
+def mirror_into(real, ints, src, dst, ghost_index, a, c):
+    """Write the mirror image of particle src across the plane x_a = c [m] into slot dst."""
+    copy_as_ghost(real, ints, src, dst, ghost_index)
+    real[POS + a, dst] = 2.0 * c - real[POS + a, src]
+    real[POS0 + a, dst] = 2.0 * c - real[POS0 + a, src]
+    for row in (VEL, VBC, XSPH, WALL_NORMAL, BDISP):
+        real[row + a, dst] = -real[row + a, src]
+    real[SDEV + _FLIP_A[a], dst] = -real[SDEV + _FLIP_A[a], src]
+    real[SDEV + _FLIP_B[a], dst] = -real[SDEV + _FLIP_B[a], src]
+    for b in range(3):  # the displacement gradient's row a and column a change sign (a, a: twice)
+        if b != a:
+            real[DISP_GRAD + 3 * a + b, dst] = -real[DISP_GRAD + 3 * a + b, src]
+            real[DISP_GRAD + 3 * b + a, dst] = -real[DISP_GRAD + 3 * b + a, src]
 
 
 @serial
-def add_symmetry_ghosts(real, ints, n, planes, support, flags):
-    """Append ghosts after the n particles; returns the new particle count."""
+def add_symmetry_ghosts(real, ints, n, planes, reach, sources, flags):
+    """Append ghosts of the particles within `reach` [m] of a plane after the n particles (sources[g] <- the
+    slot ghost g was copied from); returns the new particle count."""
     total = n
     for k in range(planes.axis.size):
         a = planes.axis[k]
@@ -56,22 +85,14 @@ def add_symmetry_ghosts(real, ints, n, planes, support, flags):
         upto = total
         for i in range(upto):
             d = real[POS + a, i] - c
-            if d < -1e-9 * support or d >= support:  # a particle ON the plane (pore water, paper 000
+            if d < -1e-9 * reach or d >= reach:  # a particle ON the plane (pore water, paper 000
                 continue  # §3.2) keeps its image when round-off moves it just below
             if ints[KIND, i] == OUTFLOW:
                 continue
-            if not append_copy(real, ints, i, total, k, flags):
+            if total >= real.shape[1]:
+                flags[errors.CAPACITY] = 1
                 return total
-            g = total
-            real[POS + a, g] = 2.0 * c - real[POS + a, i]
-            real[POS0 + a, g] = 2.0 * c - real[POS0 + a, i]
-            for row in (VEL, VBC, XSPH):
-                real[row + a, g] = -real[row + a, i]
-            real[SDEV + _FLIP_A[a], g] = -real[SDEV + _FLIP_A[a], i]
-            real[SDEV + _FLIP_B[a], g] = -real[SDEV + _FLIP_B[a], i]
-            for b in range(3):  # the displacement gradient's row a and column a change sign (a, a: twice)
-                if b != a:
-                    real[DISP_GRAD + 3 * a + b, g] = -real[DISP_GRAD + 3 * a + b, i]
-                    real[DISP_GRAD + 3 * b + a, g] = -real[DISP_GRAD + 3 * b + a, i]
+            mirror_into(real, ints, i, total, k, a, c)
+            sources[total] = i
             total += 1
     return total

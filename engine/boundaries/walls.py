@@ -31,6 +31,7 @@ from engine.particles.fields import (
     BDISP,
     DYNAMIC,
     FREE_SLIP,
+    GPLANE,
     KIND,
     MASS,
     MAT,
@@ -50,17 +51,19 @@ from engine.sph.neighbours import BLOCK, neighbour_rows
 
 
 @parallel_kernel
-def extrapolate_walls_pairwise(real, ints, n, grid, table, prm):
+def extrapolate_walls_pairwise(real, ints, n, grid, table, prm, dynamic_before):
     """Pressure, deviatoric stress (against solids), viscous velocity, and the density and mass (law of the
-    most weighted neighbour) of every wall particle in [0, n)."""
+    most weighted neighbour) of every wall particle in [0, n) but the ghosts (mirrored from their sources
+    afterwards, engine.boundaries.ghosts). `dynamic_before` (engine.sph.neighbours.count_dynamic) lets a wall
+    with no dynamic particle among its candidates skip their loop."""
     any_solid = table[:, IS_SOLID].max() > 0.0  # else no wall carries a deviatoric stress
     for blk in prange((n + BLOCK - 1) // BLOCK):
         ranges = np.empty((2, 25), dtype=np.int64)  # scratch per block, not per particle
         s_sum = np.empty(6)
         u_sum = np.empty(3)
         for w in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
-            if ints[KIND, w] == WALL:
-                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid)
+            if ints[KIND, w] == WALL and ints[GPLANE, w] < 0:
+                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before)
 
 
 @inline
@@ -89,10 +92,16 @@ def _reflect(real, w):
 
 
 @inline
-def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid):
-    """One wall particle's pressure, deviatoric stress, viscous velocity, density and mass."""
+def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before):
+    """One wall particle's pressure, deviatoric stress, viscous velocity, density and mass (those of a wall
+    with no neighbour when no dynamic particle is among its candidates)."""
     xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
-    n_ranges = neighbour_rows(xw, yw, zw, grid, prm.support, ranges)
+    n_ranges = neighbour_rows(xw, yw, zw, grid, prm.search_radius, ranges)
+    dynamic = 0
+    for rr in range(n_ranges):
+        dynamic += dynamic_before[ranges[1, rr]] - dynamic_before[ranges[0, rr]]
+    if dynamic == 0:
+        n_ranges = 0
     w_sum = p_sum = w_best = 0.0
     mat = ints[MAT, w]
     vx = vy = vz = nx = ny = nz = 0.0

@@ -6,10 +6,12 @@ rates (one force evaluation per step):
              half-step v and rho beside x(n+1) lags pressure behind compression by dt/2 and feeds
              energy into acoustic modes, so every variable is brought to the same time level.
   2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled
-  3. neighbours: periodic wrap, counting sort by cell (ghosts dropped), symmetry ghosts and periodic
-     images appended, sorted again
+  3. neighbours: once a particle has moved half the skin since the last sort (or particles were added):
+     periodic wrap, counting sort by cell (ghosts dropped), symmetry ghosts and periodic images appended,
+     sorted again; otherwise the images are refreshed from their sources in place
   4. pressure and sound speed from the state (each material's law, engine.materials.dispatch), what a
-     failed solid carries, artificial stress; wall pressure and velocity extrapolated
+     failed solid carries, artificial stress; wall pressure and velocity extrapolated (ghost walls mirrored
+     from their sources)
   5. rates(n+1): continuity, momentum, energy, stress rate
   6. correct v, rho, s to the trapezoidal rule; strain, e += dt/2 * rates(n+1); absorbing layers damp v
   7. constitutive update: each solid law's return map, then the failure criteria
@@ -24,9 +26,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from engine._jit import parallel_kernel, prange, serial
+from engine._jit import serial
 from engine.analysis.diagnostics import N_PROBE_QUANTITIES, interpolate_probes, reduce_totals
 from engine.boundaries.absorbing import damp_absorbing_layers
+from engine.boundaries.ghosts import index_ghosts, refresh_ghosts
 from engine.boundaries.inflow import advance_inflow
 from engine.boundaries.periodic import add_periodic_images, wrap_periodic
 from engine.boundaries.symmetry import add_symmetry_ghosts
@@ -34,55 +37,73 @@ from engine.boundaries.walls import extrapolate_walls_pairwise
 from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
 from engine.integrate.timestep import stable_dt
 from engine.materials.update import update_material_state_pointwise
-from engine.sph.neighbours import sort_by_cell
+from engine.sph.neighbours import count_dynamic, moved_beyond, remember_positions, sort_by_cell
 from engine.sph.rates import compute_rates_pairwise
 
-# clock: float64 [time, dt, next_sample]; counters: int64 [steps, particles, binding_limit, pairs, rows]
+# clock: float64 [time, dt, next_sample];
+# counters: int64 [steps, particles, binding_limit, pairs, rows, sorts, images in the ghost list]
 T, DT, NEXT_SAMPLE = 0, 1, 2
-STEPS, COUNT, BINDING, PAIRS, ROWS = 0, 1, 2, 3, 4
+STEPS, COUNT, BINDING, PAIRS, ROWS, SORTS, GHOSTS = 0, 1, 2, 3, 4, 5, 6
+N_COUNTERS = 7
 
 
 class Buffers(NamedTuple):
-    """Particle storage (two copies for the reorder) and scratch arrays of one run."""
+    """Particle storage (reordered in place by the sort) and scratch arrays of one run."""
 
     real: np.ndarray  # (N_REAL_ROWS, capacity) float64
     ints: np.ndarray  # (N_INT_ROWS, capacity) int32
-    real_alt: np.ndarray
-    ints_alt: np.ndarray
     art_stress: np.ndarray  # (6, capacity) artificial stress of solids
     cells: np.ndarray  # (capacity,) int64
     order: np.ndarray  # (capacity,) int64
+    scratch: np.ndarray  # (capacity,) float64: one row being reordered
     counts: np.ndarray  # (n_cells + 2,) int64
     flags: np.ndarray  # (errors.N_FLAGS,) int64
-
-
-@parallel_kernel
-def _copy(src, dst, n):
-    for k in prange(n):
-        for r in range(src.shape[0]):
-            dst[r, k] = src[r, k]
+    sorted_position: np.ndarray  # (3, capacity) positions at the last sort [m] (the skin's trigger)
+    ghost_source: np.ndarray  # (capacity,) int64: the slot an image was copied from, before the second sort
+    ghost_list: np.ndarray  # (2, capacity) int64: image slot and source slot, in the order made
+    dynamic_before: np.ndarray  # (capacity + 1,) int64: dynamic particles in sorted slots [0, k)
 
 
 @serial
-def _evaluate(real, ints, alt_r, alt_i, n, bufs, grid, table, classes, prm, geo):
-    """Steps 3–5: neighbours, pressure, walls, rates. Returns (particles, pairs, data_in_alt)."""
+def _sort(real, ints, n, bufs, grid, prm, drop_ghosts):
+    return sort_by_cell(real, ints, n, grid, drop_ghosts, prm.outflow, bufs.cells, bufs.order, bufs.counts,
+                        bufs.scratch, bufs.flags)
+
+
+@serial
+def _neighbours(real, ints, n, bufs, grid, prm, geo, counters):
+    """Step 3 with a sort; returns the particle count."""
     if geo.periodic.axis.size > 0:
         wrap_periodic(real, ints, n, geo.periodic)
-    n = sort_by_cell(real, ints, alt_r, alt_i, n, grid, True, prm.outflow, bufs.cells, bufs.order, bufs.counts,
-                     bufs.flags)
-    in_alt = True
+    n = _sort(real, ints, n, bufs, grid, prm, True)
+    counters[GHOSTS] = 0
     if geo.symmetry.axis.size > 0 or geo.periodic.axis.size > 0:
-        n = add_symmetry_ghosts(alt_r, alt_i, n, geo.symmetry, prm.support, bufs.flags)
-        n = add_periodic_images(alt_r, alt_i, n, geo.periodic, prm.support, geo.symmetry.axis.size, bufs.flags)
-        n = sort_by_cell(alt_r, alt_i, real, ints, n, grid, False, prm.outflow, bufs.cells, bufs.order, bufs.counts,
-                         bufs.flags)
-        in_alt = False
-    cur_r = alt_r if in_alt else real
-    cur_i = alt_i if in_alt else ints
-    update_pressure_pointwise(cur_r, cur_i, n, table, bufs.art_stress)
-    extrapolate_walls_pairwise(cur_r, cur_i, n, grid, table, prm)
-    pairs = compute_rates_pairwise(cur_r, cur_i, n, grid, table, classes, bufs.art_stress, prm)
-    return n, pairs, in_alt
+        owned = n
+        n = add_symmetry_ghosts(real, ints, n, geo.symmetry, prm.search_radius, bufs.ghost_source, bufs.flags)
+        n = add_periodic_images(real, ints, n, geo.periodic, prm.search_radius, geo.symmetry.axis.size,
+                                bufs.ghost_source, bufs.flags)
+        n = _sort(real, ints, n, bufs, grid, prm, False)
+        counters[GHOSTS] = index_ghosts(ints, owned, n, bufs.order, bufs.cells, bufs.ghost_source, bufs.ghost_list)
+    remember_positions(real, bufs.sorted_position, n)
+    count_dynamic(ints, n, bufs.dynamic_before)
+    counters[SORTS] += 1
+    return n
+
+
+@serial
+def _evaluate(real, ints, n, resort, bufs, grid, table, classes, prm, geo, counters):
+    """Steps 3–5: neighbours (sorted when `resort`, else images refreshed), pressure, walls, rates.
+    Returns (particles, pairs)."""
+    if resort:
+        n = _neighbours(real, ints, n, bufs, grid, prm, geo, counters)
+    elif counters[GHOSTS] > 0:
+        refresh_ghosts(real, ints, bufs.ghost_list, counters[GHOSTS], geo.symmetry, geo.periodic, False)
+    update_pressure_pointwise(real, ints, n, table, bufs.art_stress)
+    extrapolate_walls_pairwise(real, ints, n, grid, table, prm, bufs.dynamic_before)
+    if counters[GHOSTS] > 0:  # ghost walls: their sources' extrapolated state, mirrored
+        refresh_ghosts(real, ints, bufs.ghost_list, counters[GHOSTS], geo.symmetry, geo.periodic, True)
+    pairs = compute_rates_pairwise(real, ints, n, grid, table, classes, bufs.art_stress, prm)
+    return n, pairs
 
 
 @serial
@@ -105,50 +126,38 @@ def _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag):
 
 
 @serial
-def initialise(bufs, grid, table, classes, prm, geo, clock, counters, diag):
-    """Neighbours, rates, the first dt and the first diagnostics row of a fresh or resumed state."""
-    n, pairs, in_alt = _evaluate(bufs.real, bufs.ints, bufs.real_alt, bufs.ints_alt, counters[COUNT], bufs,
-                                 grid, table, classes, prm, geo)
-    if in_alt:
-        _copy(bufs.real_alt, bufs.real, n)
-        _copy(bufs.ints_alt, bufs.ints, n)
-    counters[COUNT] = n
-    dt, limit = stable_dt(bufs.real, bufs.ints, n, table, prm, bufs.flags)
-    clock[DT] = dt
-    counters[BINDING] = limit
-    _sample(bufs.real, bufs.ints, n, grid, table, prm, geo, clock, counters, diag)
-
-
-@serial
-def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_interval, clock, counters, diag):
-    """Run steps until t_stop [s], max_steps or a stability flag; state stays in bufs.real/ints."""
-    cur_r, cur_i, alt_r, alt_i = bufs.real, bufs.ints, bufs.real_alt, bufs.ints_alt
+def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_interval, clock, counters, diag, start):
+    """With `start` (a fresh or resumed state), first the neighbours, rates, first dt and first diagnostics row;
+    then run steps until t_stop [s], max_steps or a stability flag; state stays in bufs.real/ints. One entry
+    point for both, so the engine is compiled once (a constant `True` passed down would be typed as a literal
+    and compile _evaluate a second time)."""
+    real, ints = bufs.real, bufs.ints
     n = counters[COUNT]
-    swapped = False
+    if start:
+        n, _ = _evaluate(real, ints, n, start, bufs, grid, table, classes, prm, geo, counters)
+        dt, limit = stable_dt(real, ints, n, table, prm, bufs.flags)
+        clock[DT] = dt
+        counters[BINDING] = limit
+        _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag)
     for _ in range(max_steps):
         if clock[T] >= t_stop * (1.0 - 1e-12) or bufs.flags.any():
             break
         dt = min(clock[DT], t_stop - clock[T])
-        kick_drift_pointwise(cur_r, cur_i, n, dt)
-        n = advance_inflow(cur_r, cur_i, n, geo.inflow, dt, clock[T], bufs.flags)
-        n, pairs, in_alt = _evaluate(cur_r, cur_i, alt_r, alt_i, n, bufs, grid, table, classes, prm, geo)
-        if in_alt:
-            cur_r, alt_r = alt_r, cur_r
-            cur_i, alt_i = alt_i, cur_i
-            swapped = not swapped
-        kick_pointwise(cur_r, cur_i, n, dt)
-        damp_absorbing_layers(cur_r, cur_i, n, table, geo.absorbing, dt)
+        kick_drift_pointwise(real, ints, n, dt)
+        n_before = n
+        n = advance_inflow(real, ints, n, geo.inflow, dt, clock[T], bufs.flags)
+        resort = n != n_before or moved_beyond(real, bufs.sorted_position, n, 0.5 * prm.skin)
+        n, pairs = _evaluate(real, ints, n, resort, bufs, grid, table, classes, prm, geo, counters)
+        kick_pointwise(real, ints, n, dt)
+        damp_absorbing_layers(real, ints, n, table, geo.absorbing, dt)
         clock[T] += dt
-        update_material_state_pointwise(cur_r, cur_i, n, table, clock[T], dt)
+        update_material_state_pointwise(real, ints, n, table, clock[T], dt)
         counters[STEPS] += 1
         counters[PAIRS] += pairs
-        new_dt, limit = stable_dt(cur_r, cur_i, n, table, prm, bufs.flags)
+        new_dt, limit = stable_dt(real, ints, n, table, prm, bufs.flags)
         clock[DT] = new_dt
         counters[BINDING] = limit
         if clock[T] >= clock[NEXT_SAMPLE] * (1.0 - 1e-12):
-            _sample(cur_r, cur_i, n, grid, table, prm, geo, clock, counters, diag)
+            _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag)
             clock[NEXT_SAMPLE] += sample_interval
-    if swapped:
-        _copy(cur_r, bufs.real, n)
-        _copy(cur_i, bufs.ints, n)
     counters[COUNT] = n

@@ -27,7 +27,7 @@ class Simulation:
         self.state = state
         self.pair_classes = pair_class_matrix(state.materials.table)
         self.clock = np.zeros(3)
-        self.counters = np.zeros(5, dtype=np.int64)
+        self.counters = np.zeros(loop.N_COUNTERS, dtype=np.int64)
         self.counters[loop.COUNT] = state.n
         spec = state.spec
         self.sample_interval = spec.resolved_sample_interval
@@ -53,6 +53,11 @@ class Simulation:
         return int(self.counters[loop.PAIRS])
 
     @property
+    def sorts(self) -> int:
+        """Cell sorts so far (one per step without a skin; engine.sph.neighbours)."""
+        return int(self.counters[loop.SORTS])
+
+    @property
     def binding_limit(self) -> str:
         """Name of the dt limit that bound the last step (cfl, force, viscous)."""
         return LIMIT_NAMES[int(self.counters[loop.BINDING])]
@@ -69,7 +74,7 @@ class Simulation:
     def initialise(self) -> None:
         """Neighbours, rates and the first dt (call once, after building or restoring)."""
         self.clock[loop.NEXT_SAMPLE] = self.time + self.sample_interval
-        loop.initialise(*self._args(), self.clock, self.counters, self.diag)
+        loop.advance(*self._args(), self.time, 0, self.sample_interval, self.clock, self.counters, self.diag, True)
         errors.raise_flags(self.state.buffers.flags)
 
     def advance_to(self, t_stop: float, should_stop: Callable[[], bool] | None = None,
@@ -86,7 +91,7 @@ class Simulation:
             chunk = self._steps_per_chunk if last_step is None else min(self._steps_per_chunk,
                                                                         last_step - self.steps)
             loop.advance(*self._args(), t_stop, chunk, self.sample_interval, self.clock,
-                         self.counters, self.diag)
+                         self.counters, self.diag, False)
             self._tune_chunk(wallclock.perf_counter() - started, self.steps - steps_before)
             errors.raise_flags(self.state.buffers.flags)
             if on_chunk is not None:
@@ -137,7 +142,9 @@ class Simulation:
         for name in checkpoint_fields():
             set_field(b.real, b.ints, name, data[name])
         self.clock[:] = data["clock"]
-        self.counters[:] = data["counters"]
+        saved = data["counters"]
+        self.counters[:] = 0
+        self.counters[: len(saved)] = saved[: len(self.counters)]
         self.counters[loop.COUNT] = n
         self.counters[loop.ROWS] = 0
         self.rows_taken = 0

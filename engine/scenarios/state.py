@@ -60,7 +60,9 @@ def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0
     kind = KERNELS[num.kernel]
     h = num.smoothing_ratio * dx
     sigma = normalisation(kind, dim, h)
-    return SolverParams(dimension=dim, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, spacing=dx,
+    skin = num.neighbour_skin * SUPPORT * h
+    return SolverParams(dimension=dim, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, skin=skin,
+                        search_radius=SUPPORT * h + skin, spacing=dx,
                         particle_volume=dx ** dim, w_spacing=float(kernel_value(dx / h, kind, sigma)),
                         gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
                         density_diffusion=num.density_diffusion, cfl=num.cfl,
@@ -130,11 +132,13 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         if b.applied_acceleration is not None:
             set_field(real, ints, "applied_acceleration", b.applied_acceleration, start)
         start += count
-    grid = make_grid(lo, hi, prm.support, spec.dimension)
-    buffers = Buffers(real=real, ints=ints, real_alt=np.empty_like(real), ints_alt=np.empty_like(ints),
-                      art_stress=np.zeros((6, capacity)), cells=np.empty(capacity, np.int64),
-                      order=np.empty(capacity, np.int64), counts=np.empty(grid.start.size + 1, np.int64),
-                      flags=errors.new_flags())
+    grid = make_grid(lo, hi, prm.search_radius, spec.dimension)
+    buffers = Buffers(real=real, ints=ints, art_stress=np.zeros((6, capacity)), cells=np.empty(capacity, np.int64),
+                      order=np.empty(capacity, np.int64), scratch=np.empty(capacity),
+                      counts=np.empty(grid.start.size + 1, np.int64),
+                      flags=errors.new_flags(), sorted_position=np.zeros((3, capacity)),
+                      ghost_source=np.zeros(capacity, np.int64), ghost_list=np.zeros((2, capacity), np.int64),
+                      dynamic_before=np.zeros(capacity + 1, np.int64))
     probes = np.array([spec.vector(p.position, p.name) for p in spec.probes], dtype=np.float64).reshape(-1, 3)
     geometry = Geometry(symmetry=symmetry_planes(planes), periodic=periodic_axes(periodic),
                         absorbing=layers,

@@ -137,6 +137,11 @@ class Numerics(Frozen):
     density_diffusion: float = Field(0.1, ge=0, le=1, description="delta-SPH density diffusion "
                                      "coefficient delta [-] (Molteni & Colagrossi 2009; 0 is off).")
     min_dt: float = Field(1e-12, gt=0, description="dt below this [s] stops the run as a dt collapse.")
+    neighbour_skin: float = Field(0.1, ge=0, le=0.5, description="Verlet skin as a fraction of the kernel "
+                                  "support 2h [-]: particles are re-sorted by cell (and symmetry or periodic "
+                                  "images rebuilt) only once one has moved half the skin since the last sort, "
+                                  "the cell search reaching the support plus the skin in between; 0 sorts "
+                                  "every step. Results differ only by summation order.")
     damping_rate: float = Field(0.0, ge=0, description="zeta [1/s]: mass-proportional damping dv/dt = -zeta v "
                                 "on every dynamic particle, for quasi-static solutions by dynamic relaxation "
                                 "(about 2 pi over the slowest period damps it critically); 0 is off.")

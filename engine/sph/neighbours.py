@@ -1,9 +1,14 @@
-"""Cell-linked list: particles binned by a counting sort into cells of side h, and reordered by cell.
+"""Cell-linked list: particles binned by a counting sort into cells of half the search radius, and
+reordered by cell.
 
 Cells are numbered x-fastest, so a run of cells along x is one contiguous index range after the
 reorder. A particle's neighbours are gathered row by row (rows along x in the y–z neighbourhood):
 rows wholly outside the support sphere are skipped and each row is clipped to the sphere's x-extent,
 which removes most wasted distance checks of the classic 27-cell scheme.
+
+The sort is reused over several steps (a Verlet skin on the cell list): searches reach the support plus a
+skin, and particles are re-sorted once one has moved half the skin from where it was sorted (`moved_beyond`),
+so no pair within the support is ever missed.
 """
 from __future__ import annotations
 
@@ -16,7 +21,7 @@ from engine import errors
 from engine._jit import inline, parallel_kernel, prange, serial
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, OUTFLOW, POS
 
-CELLS_PER_SUPPORT = 2  # cell side = support radius / 2 = h
+CELLS_PER_SUPPORT = 2  # cell side = search radius / 2 (h without a skin)
 BLOCK = 64  # particles per parallel work item of the neighbour loops (their scratch arrays are per block)
 
 
@@ -34,7 +39,8 @@ class CellGrid(NamedTuple):
 
 
 def make_grid(lower: np.ndarray, upper: np.ndarray, support: float, dimension: int) -> CellGrid:
-    """A grid with cells of side support / CELLS_PER_SUPPORT covering the box [lower, upper]."""
+    """A grid with cells of side support / CELLS_PER_SUPPORT covering the box [lower, upper]; `support` is the
+    search radius [m]."""
     cell = support / CELLS_PER_SUPPORT
     dims = np.maximum(np.ceil((upper - lower) / cell).astype(np.int64), 1)
     if dimension == 2:
@@ -104,27 +110,28 @@ def _counting_order(cells, n, grid, order, counts):
 
 
 @parallel_kernel
-def _permute(src, dst, order, n):
-    block = 2048  # particles per work item, copied row by row (contiguous writes, near-contiguous reads)
-    for b in prange((n + block - 1) // block):
-        lo, hi = b * block, min(n, (b + 1) * block)
-        for r in range(src.shape[0]):
-            for k in range(lo, hi):
-                dst[r, k] = src[r, order[k]]
+def _permute(data, order, n, scratch):
+    """data[:, k] <- data[:, order[k]] for k < n, in place one row at a time through `scratch` (n,)."""
+    for r in range(data.shape[0]):
+        for k in prange(n):
+            scratch[k] = data[r, order[k]]
+        for k in prange(n):
+            data[r, k] = scratch[k]
 
 
 @serial
-def sort_by_cell(real, ints, real_out, ints_out, n, grid, drop_ghosts, outflow, scratch_cells, scratch_order,
-                 scratch_counts, flags):
-    """Bin particles [0, n) and write them reordered by cell into real_out/ints_out; returns the count kept.
+def sort_by_cell(real, ints, n, grid, drop_ghosts, outflow, scratch_cells, scratch_order, scratch_counts, scratch,
+                 flags):
+    """Bin particles [0, n) and reorder them by cell in place; returns the count kept.
 
     Ghosts (ghost_plane >= 0) are dropped when `drop_ghosts`. A dynamic particle outside the grid becomes
-    OUTFLOW when `outflow`, else raises errors.ESCAPED.
+    OUTFLOW when `outflow`, else raises errors.ESCAPED. `scratch` is (n,) float64; the cells array, free once
+    the order is known, reorders the integer rows.
     """
     _bin(real, ints, n, grid, scratch_cells, drop_ghosts, outflow, flags)
     kept = _counting_order(scratch_cells, n, grid, scratch_order, scratch_counts)
-    _permute(real, real_out, scratch_order, kept)
-    _permute(ints, ints_out, scratch_order, kept)
+    _permute(real, scratch_order, kept, scratch)
+    _permute(ints, scratch_order, kept, scratch_cells)
     return kept
 
 
@@ -164,3 +171,36 @@ def neighbour_rows(x, y, z, grid, support, ranges):
                 ranges[1, count] = end
                 count += 1
     return count
+
+
+@parallel_kernel
+def remember_positions(real, reference, n):
+    """reference[:, i] <- the position of particle i [m], at a sort."""
+    for i in prange(n):
+        for a in range(3):
+            reference[a, i] = real[POS + a, i]
+
+
+@parallel_kernel
+def moved_beyond(real, reference, n, limit):
+    """Whether a particle in [0, n) is more than `limit` [m] from its `reference` position or not finite: the
+    exact re-sort trigger of the skin (two particles that each moved at most skin / 2 since the sort are found
+    by a search of support + skin over the cells they were sorted into)."""
+    beyond = 0
+    limit2 = limit * limit
+    for i in prange(n):
+        dx = real[POS, i] - reference[0, i]
+        dy = real[POS + 1, i] - reference[1, i]
+        dz = real[POS + 2, i] - reference[2, i]
+        if not dx * dx + dy * dy + dz * dz <= limit2:  # NaN too
+            beyond += 1
+    return beyond > 0
+
+
+@serial
+def count_dynamic(ints, n, before):
+    """before[k] <- dynamic particles in slots [0, k) of the sorted order, so two look-ups tell whether a row
+    of candidates holds any."""
+    before[0] = 0
+    for k in range(n):
+        before[k + 1] = before[k] + (1 if ints[KIND, k] == DYNAMIC else 0)

@@ -14,6 +14,8 @@ class SolverParams(NamedTuple):
     h: float  # smoothing length [m]
     sigma: float  # kernel normalisation [1/m^dim]
     support: float  # support radius 2h [m]
+    skin: float  # Verlet skin [m]: particles are re-sorted by cell once one has moved skin / 2 (0: every step)
+    search_radius: float  # support + skin [m]: the reach of every cell search between re-sorts
     spacing: float  # initial particle spacing dx [m]
     particle_volume: float  # dx^dim [m^dim] (wall particles)
     w_spacing: float  # W(dx) for the artificial stress f = W(r) / W(dx)

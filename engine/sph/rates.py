@@ -133,7 +133,7 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     sums[pairs.SOLID_W] = kernel_value(0.0, prm.kernel, prm.sigma) * real[MASS, i] / rho_i if porous_i else 0.0
     n_pairs = 0
     wetted = False  # a water neighbour (jet or pore water): the stress rate then takes the raw gradient
-    n_ranges = neighbour_rows(xi, yi, zi, grid, prm.support, ranges)
+    n_ranges = neighbour_rows(xi, yi, zi, grid, prm.search_radius, ranges)
     for rr in range(n_ranges):
         for j in range(ranges[0, rr], ranges[1, rr]):
             dx, dy, dz = xi - real[POS, j], yi - real[POS + 1, j], zi - real[POS + 2, j]

@@ -91,7 +91,7 @@ def test_a_child_on_a_cold_cache_reports_compiling_and_a_cancel_then_ends_it_at_
     execution = LocalExecutor(tmp_path / "cache").start(_task(tmp_path, tiny_spec()))
     poll(lambda: (p := execution.progress()) and p.phase == "compiling", 120, "the child to report compiling")
     assert execution.progress().step == 0
-    execution.stop()  # SIGTERM in the middle of a compilation of about a minute
+    execution.stop()  # SIGTERM in the middle of a compilation of several minutes
     outcome = execution.wait(10)
     assert outcome is not None, "the child did not end within 10 s of SIGTERM while compiling"
     assert outcome.status == "interrupted" and execution.proc.returncode == 0

@@ -168,22 +168,28 @@ def test_saturation_metrics(runs):
     assert "mean_pore_pressure_pa" in sat and np.isfinite(sat["mean_pore_pressure_pa"])
 
 
+# Removed-particle counts move by a few particles with the summation order alone (the Verlet skin of
+# engine.sph.neighbours): 68/48/51 (dry/bcc/checkered) sorting every step, 71/47/46 with the default skin. A
+# trend is therefore read only beyond that scatter: bcc at least 10 % above checkered (the paper: +46 %).
+TREND_MARGIN = 1.10
+
+
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, 15 us, dx 0.1 mm, accumulated strain 0.06, pore "
-                   "water at 0 Pa gauge): excavated ratio dry 11.33 % > checkered 8.50 % > bcc 8.00 % (68/51/48 "
-                   "removed; 18.33/11.67/9.00 % before the hourglass control of 388a7d1, 10.67/7.83/6.33 % before "
-                   "the debris change of de2be85, 8.33/7.17/5.50 % before the "
-                   "volume-form water-rock pairs): undrained pore water stiffens and loads the rock, and the strain criterion sees "
-                   "no effective stress; no constant tuned")
+                   "water at 0 Pa gauge): excavated ratio dry 11.83 % > bcc 7.83 % ~ checkered 7.67 % (71/47/46 "
+                   "removed; sorting every step 11.33/8.00/8.50 %, 68/48/51; 18.33/9.00/11.67 % before the "
+                   "hourglass control of 388a7d1, 10.67/6.33/7.83 % before the debris change of de2be85, "
+                   "8.33/5.50/7.17 % before the volume-form water-rock pairs): undrained pore water stiffens and "
+                   "loads the rock, and the strain criterion sees no effective stress; no constant tuned")
 def test_bcc_excavates_more_than_checkered(runs):
-    """Paper 000 §4.2: excavated ratio bcc (0.698 %) > checkered (0.479 %)."""
-    assert runs["bcc"]["excavated_ratio_percent"] > runs["checkered"]["excavated_ratio_percent"], runs
+    """Paper 000 §4.2: excavated ratio bcc (0.698 %) > checkered (0.479 %), by more than the round-off scatter."""
+    assert runs["bcc"]["excavated_ratio_percent"] > TREND_MARGIN * runs["checkered"]["excavated_ratio_percent"], runs
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, same runs): entrance diameter dry 4.0 mm, "
-                   "checkered 2.6 mm, bcc 2.8 mm (4.0/4.0/2.8 mm before the hourglass control of 388a7d1; "
-                   "4.0/2.8/2.6 mm before the debris change of de2be85; dry 2.8 mm "
-                   "before the volume-form water-rock pairs); the pore water resists the impact instead of weakening the "
-                   "rock under the critical-strain criterion; no constant tuned")
+                   "checkered 2.6 mm, bcc 2.6 mm (sorting every step 2.8 mm; 4.0/4.0/2.8 mm before the hourglass "
+                   "control of 388a7d1; 4.0/2.8/2.6 mm before the debris change of de2be85; dry 2.8 mm before the "
+                   "volume-form water-rock pairs); the pore water resists the impact instead of weakening the rock "
+                   "under the critical-strain criterion; no constant tuned")
 def test_saturated_entrance_wider_than_dry(runs):
     """Paper 000 §4.4, Figs. 8-10: the saturated borehole entrance is larger than the dry one."""
     assert runs["bcc"]["entrance_diameter_m"] > runs["dry"]["entrance_diameter_m"], runs

@@ -29,11 +29,10 @@ def _sorted(points, dim, support):
     real, ints = allocate(n)
     real[POS:POS + 3, :n] = points.T
     grid = make_grid(np.zeros(3) - 0.01, np.ones(3) + 0.01, support, dim)
-    real2, ints2 = np.empty_like(real), np.empty_like(ints)
     flags = errors.new_flags()
-    kept = sort_by_cell(real, ints, real2, ints2, n, grid, True, False, np.empty(n, np.int64), np.empty(n, np.int64),
-                        np.empty(grid.start.size + 1, np.int64), flags)
-    return real2, kept, grid, flags
+    kept = sort_by_cell(real, ints, n, grid, True, False, np.empty(n, np.int64), np.empty(n, np.int64),
+                        np.empty(grid.start.size + 1, np.int64), np.empty(n), flags)
+    return real, kept, grid, flags
 
 
 @pytest.mark.parametrize("dim", [2, 3])
