@@ -195,8 +195,9 @@ def _render(out_dir: Path, spec: ScenarioBase, material_names: tuple[str, ...], 
     from engine.io.render import RenderError, mirror_planes, render_images
 
     try:
-        paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.dimension,
-                              material_names=material_names, mirror=mirror_planes(spec), animation=animation)
+        paths = render_images(out_dir / RESULT, out_dir / "images", dimension=spec.space_dimension,
+                              material_names=material_names, mirror=mirror_planes(spec), animation=animation,
+                              revolve=spec.axisymmetric)
         return {"files": [p.name for p in paths]}
     except RenderError as exc:
         return {"error": str(exc)}

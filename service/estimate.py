@@ -68,7 +68,7 @@ def _custom_reference_speed(spec: CustomSpec) -> float:
         if isinstance(b, BoxBody):
             heights.append(spec.vector(b.upper, "upper")[2] - spec.vector(b.lower, "lower")[2])
         else:
-            heights.append(2.0 * b.radius if spec.dimension == 2 else b.length)
+            heights.append(2.0 * b.radius if spec.space_dimension == 2 else b.length)
     return max(max(speeds), math.sqrt(2.0 * spec.gravity * max(heights)), 1e-3)
 
 

@@ -197,7 +197,7 @@ function fieldRow(name, path, c, isRequired) {
   } else if (c.kind === "enum") {
     input = h("select", attrs, c.nullable ? h("option", { value: "" }, "(none)") : null,
       s.enum.map((v) => h("option", { value: String(v) }, String(v))));
-    input.dataset.enumType = typeof s.enum[0];
+    input.dataset.enumValues = JSON.stringify(s.enum);  // options may mix numbers and strings (dimension)
   } else if (c.kind === "boolean") {
     input = h("input", Object.assign({ type: "checkbox" }, attrs));
   } else if (c.kind === "number") {
@@ -324,7 +324,7 @@ function readForm(form) {
       if (raw === "") { if (nullable) value = null; else continue; } else value = toSI(Number(raw), input);
     } else if (kind === "enum") {
       if (raw === "") { if (nullable) value = null; else continue; }
-      else value = input.dataset.enumType === "number" ? Number(raw) : raw;
+      else value = JSON.parse(input.dataset.enumValues).find((v) => String(v) === raw) ?? raw;
     } else if (kind === "vector") {
       if (raw === "") { if (input.dataset.required) errors[path] = "required"; continue; }
       value = raw.split(/[\s,;]+/).filter(Boolean).map((x) => toSI(Number(x), input));
@@ -689,6 +689,7 @@ function plotBox(ts, defaults, dim) {
   sel.value = defaults.find((c) => cols.includes(c)) || cols[0];
   draw(sel.value);
   if (dim === 2) box.append(h("p", { class: "help" }, "2D run: masses, momenta and energies are per metre of thickness."));
+  if (dim === "axisymmetric") box.append(h("p", { class: "help" }, "Axisymmetric run: masses, energies and the z momentum are the whole revolved body's (each particle a ring); momentum_x sums ring radial momenta, which cancel in the body."))
   return box;
 }
 

@@ -21,7 +21,8 @@ rock that is there, at any resolution):
   removed top-layer cell, so it moves smoothly with the crater instead of in whole-cell steps of its
   farthest cell (the entrance diameter above is an extreme value);
 - crater volume: removed cells x dx^dim, mirrored to the full jet (2D: x 2, an area per unit thickness
-  in m^2 = m^3/m; 3D: x 4, m^3);
+  in m^2 = m^3/m; 3D: x 4, m^3); axisymmetric: the removed cells' rings, 2 pi r0 dx^2 each (m^3), and the
+  equivalent entrance diameter that of the circle with the removed top-layer annuli's area, 2 pi r0 dx each;
 - excavated ratio: removed rock mass / initial rock mass x 100 % (paper 000's "excavated ratio"; the
   rock block is the one simulated, so the ratio depends on the block size, as in the paper);
 - depth/diameter ratio: depth on the axis / entrance diameter (a size ratio, not a shape: a narrow V pit
@@ -54,6 +55,7 @@ import numpy as np
 from engine.analysis.stress import stress_invariants
 from engine.io.files import write_csv
 from engine.particles.fields import DYNAMIC, OUTFLOW
+from engine.sph.axisymmetric import ring_volumes
 
 REMOVAL_DISPLACEMENT = 0.5  # removed: failed and moved more than this many spacings from its site [-]
 MIN_CELLS_ACROSS_NOZZLE = 10  # fewer: the jet and its crater are not resolved [-]
@@ -66,8 +68,10 @@ def removed_mask(pos: np.ndarray, pos0: np.ndarray, failed: np.ndarray, dx: floa
     return (failed != 0) & moved
 
 
-def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension: int) -> dict:
-    """Depth, entrance diameter, volume and profile from the initial positions of removed particles."""
+def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension: int,
+                    axisymmetric: bool = False) -> dict:
+    """Depth, entrance diameter, volume and profile from the initial positions of removed particles;
+    `axisymmetric`: (r, z) rings, volume and opening by revolution."""
     r0 = np.abs(pos0[:, 0]) if dimension == 2 else np.hypot(pos0[:, 0], pos0[:, 1])
     z0 = pos0[:, 2]
     z_top = float(z0.max()) + 0.5 * dx if len(z0) else 0.0  # the rock surface (module docstring)
@@ -80,11 +84,14 @@ def crater_geometry(pos0: np.ndarray, removed: np.ndarray, dx: float, dimension:
     diameter = 2.0 * float((r0[top] + 0.5 * dx).max()) if top.any() else 0.0
     n_top = int(top.sum())
     equivalent = 4.0 * dx * float(np.sqrt(n_top / np.pi)) if dimension == 3 else 2.0 * n_top * dx
+    volume = (2.0 if dimension == 2 else 4.0) * float(removed.sum()) * dx ** dimension
+    if axisymmetric:  # rings: the opening is the annuli 2 pi r dx of the top layer, the volume the ring cells'
+        equivalent = 2.0 * float(np.sqrt(ring_volumes(pos0[top], dx).sum() / dx / np.pi))
+        volume = float(ring_volumes(pos0[removed], dx).sum())
     depth = float(profile[0])
     deepest = float(profile.max()) if len(profile) else 0.0
-    mirror = 2.0 if dimension == 2 else 4.0
     return {"depth_m": depth, "max_depth_m": deepest, "entrance_diameter_m": diameter, "entrance_equivalent_diameter_m": equivalent,
-            "volume": mirror * float(removed.sum()) * dx ** dimension, "surface_z_m": z_top,
+            "volume": volume, "surface_z_m": z_top,
             "profile_radius_m": (np.arange(n_bins) + 0.5) * dx, "profile_depth_m": profile}
 
 
@@ -118,11 +125,11 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
     rock_id = materials.id_of("rock")
     mat, kind = sim.field("material_id"), sim.field("kind")
     rock = (mat == rock_id) & ((kind == DYNAMIC) | (kind == OUTFLOW))  # fragments that left count too
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     pos, pos0 = sim.field("position")[rock], sim.field("initial_position")[rock]
     failed, mass = sim.field("failed")[rock], sim.field("mass")[rock]
     removed = removed_mask(pos, pos0, failed, dx)
-    geom = crater_geometry(pos0, removed, dx, dim)
+    geom = crater_geometry(pos0, removed, dx, dim, spec.axisymmetric)
     write_csv(Path(out_dir) / "crater_profile.csv", ["radius_m", "depth_m"],
               np.column_stack([geom["profile_radius_m"], geom["profile_depth_m"]]).tolist())
     ejected = removed & (pos[:, 2] > 0.0)
@@ -141,7 +148,8 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "entrance_diameter_m": diameter,
         "entrance_equivalent_diameter_m": geom["entrance_equivalent_diameter_m"],
         "crater_volume": geom["volume"],
-        "crater_volume_unit": "m^2 (area per unit thickness, plane strain)" if dim == 2 else "m^3",
+        "crater_volume_unit": "m^2 (area per unit thickness, plane strain)" if dim == 2 and not spec.axisymmetric
+        else "m^3",
         "excavated_ratio_percent": 100.0 * float(mass[removed].sum() / mass.sum()) if len(mass) else 0.0,
         "depth_to_diameter": geom["depth_m"] / diameter if diameter > 0 else None,
         **profile_shape(geom["profile_radius_m"], geom["profile_depth_m"], dx),
@@ -154,7 +162,8 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
         "min_impact_rock_sigma_zz_pa": series_extreme(rows, columns, "impact_rock_sigma_zz", np.nanmin),
         "max_von_mises_intact_pa": float(von_mises[intact].max()) if intact.any() else 0.0,
         "max_principal_stress_intact_pa": float(principal[intact].max()) if intact.any() else 0.0,
-        "counts_are_for": "the simulated half (2D) / quarter (3D) model; lengths, volume and ratio for the full jet",
+        "counts_are_for": ("the simulated (r, z) half-plane of rings (axisymmetric)" if spec.axisymmetric else
+                           "the simulated half (2D) / quarter (3D) model") + "; lengths, volume and ratio for the full jet",
         "removal_rule": f"failed and displaced > {REMOVAL_DISPLACEMENT} dx from the initial position",
         "saturation": _saturation_facts(sim, rock, intact),
         **resolution_facts(spec.nozzle_diameter, dx, geom, int(removed.sum()), spec.resolved_rock_width),

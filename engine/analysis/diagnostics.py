@@ -57,7 +57,7 @@ def interpolate_probes(real, ints, grid, probes, table, prm, out):
                 r2 = (x - real[POS, j]) ** 2 + (y - real[POS + 1, j]) ** 2 + (z - real[POS + 2, j]) ** 2
                 if r2 >= prm.support * prm.support:
                     continue
-                w = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma) * real[MASS, j] / real[RHO, j]
+                w = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma) * real[prm.mass_row, j] / real[RHO, j]
                 wsum += w
                 p += w * real[PRES, j]
                 vx += w * real[VEL, j]

@@ -50,7 +50,7 @@ def delivered_energy(spec, pos0: np.ndarray, mass: np.ndarray) -> float:
     surface by the end time at the jet speed, mirrored to the full jet."""
     v = spec.jet_velocity
     arrived = pos0[:, 2] - v * spec.end_time <= 0.0
-    mirror = 2.0 if spec.dimension == 2 else 4.0
+    mirror = 2.0 if spec.space_dimension == 2 else 4.0
     return mirror * 0.5 * v * v * float(mass[arrived].sum())
 
 
@@ -122,7 +122,7 @@ def particle_jet_metrics(spec, sim, rows: list[list[float]], columns: list[str],
     present = (kind == DYNAMIC) | (kind == OUTFLOW)
     rock = (mat == rock_id) & present
     jet = ((mat == water_id) | (mat == shot_id)) & present
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     pos0 = sim.field("initial_position")
     failed, damage = sim.field("failed")[rock], sim.field("damage")[rock]
     broken = broken_mask(failed, damage, spec.broken_damage)

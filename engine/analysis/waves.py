@@ -185,7 +185,7 @@ def full_width_half_maximum(t: np.ndarray, signal: np.ndarray) -> float:
 
 def influence(sim, spec) -> dict:
     """Influence area and volume of the peak effective stress above influence_level (module docstring)."""
-    dx, dim, level = spec.particle_spacing, spec.dimension, spec.waves.influence_level
+    dx, dim, level = spec.particle_spacing, spec.space_dimension, spec.waves.influence_level
     rock = (sim.field("material_id") == sim.state.materials.id_of("rock")) & (sim.field("kind") == DYNAMIC)
     hit = sim.field("peak_von_mises_stress")[rock] >= level
     top = sim.field("initial_position")[rock][:, 2] > -dx

@@ -33,7 +33,6 @@ from engine.particles.fields import (
     FREE_SLIP,
     GPLANE,
     KIND,
-    MASS,
     MAT,
     POS,
     POS0,
@@ -162,4 +161,4 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
         real[PRES, w] = prm.ambient_pressure
         real[RHO, w] = density_at_pressure(prm.ambient_pressure, 0.0, table[mat])
         real[VBC, w] = real[VBC + 1, w] = real[VBC + 2, w] = 0.0
-    real[MASS, w] = real[RHO, w] * prm.particle_volume
+    real[prm.mass_row, w] = real[RHO, w] * prm.particle_volume  # axisymmetric: per metre (planar_mass)

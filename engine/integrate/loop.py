@@ -5,11 +5,13 @@ rates (one force evaluation per step):
   1. predict v, rho, s to n+1 by Euler; strain, e += dt/2 * rates(n). Evaluating the rates with the
              half-step v and rho beside x(n+1) lags pressure behind compression by dt/2 and feeds
              energy into acoustic modes, so every variable is brought to the same time level.
-  2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled
+  2. drift   x += dt (v + XSPH) + dt^2/2 a  (velocity Verlet); nozzle buffer advanced and refilled;
+             axisymmetric runs: a particle across the axis reflected
   3. neighbours: once a particle has moved half the skin since the last sort (or particles were added):
      periodic wrap, counting sort by cell (ghosts dropped), symmetry ghosts and periodic images appended,
      sorted again; otherwise the images are refreshed from their sources in place
-  4. pressure and sound speed from the state (each material's law, engine.materials.dispatch), what a
+  4. axisymmetric runs: each ring's mass per metre of circumference at its new radius;
+     pressure and sound speed from the state (each material's law, engine.materials.dispatch), what a
      failed solid carries, artificial stress; wall pressure and velocity extrapolated (ghost walls mirrored
      from their sources)
   5. rates(n+1): continuity, momentum, energy, stress rate
@@ -37,6 +39,7 @@ from engine.boundaries.walls import extrapolate_walls_pairwise
 from engine.integrate.scheme import kick_drift_pointwise, kick_pointwise, update_pressure_pointwise
 from engine.integrate.timestep import stable_dt
 from engine.materials.update import update_material_state_pointwise
+from engine.sph.axisymmetric import planar_masses_pointwise, reflect_at_axis
 from engine.sph.neighbours import count_dynamic, moved_beyond, remember_positions, sort_by_cell
 from engine.sph.rates import compute_rates_pairwise
 
@@ -98,6 +101,8 @@ def _evaluate(real, ints, n, resort, bufs, grid, table, classes, prm, geo, count
         n = _neighbours(real, ints, n, bufs, grid, prm, geo, counters)
     elif counters[GHOSTS] > 0:
         refresh_ghosts(real, ints, bufs.ghost_list, counters[GHOSTS], geo.symmetry, geo.periodic, False)
+    if prm.axisymmetric:  # each ring's mass per metre at its new radius (engine.sph.axisymmetric)
+        planar_masses_pointwise(real, ints, n, prm.axis_floor)
     update_pressure_pointwise(real, ints, n, table, bufs.art_stress, prm.ambient_pressure)
     extrapolate_walls_pairwise(real, ints, n, grid, table, prm, bufs.dynamic_before)
     if counters[GHOSTS] > 0:  # ghost walls: their sources' extrapolated state, mirrored
@@ -146,6 +151,8 @@ def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_inte
         kick_drift_pointwise(real, ints, n, dt)
         n_before = n
         n = advance_inflow(real, ints, n, geo.inflow, dt, clock[T], bufs.flags)
+        if prm.axisymmetric:
+            reflect_at_axis(real, ints, n)
         resort = n != n_before or moved_beyond(real, bufs.sorted_position, n, 0.5 * prm.skin)
         n, pairs = _evaluate(real, ints, n, resort, bufs, grid, table, classes, prm, geo, counters)
         kick_pointwise(real, ints, n, dt)

@@ -25,6 +25,9 @@ with the window (readable at 400 px wide). Images (window 1200 x 900, white):
   has a failed particle, drawn at their INITIAL positions (section y0 = 0), failed
   ones coloured by failure time [us], intact ones in grey (only when the result has
   ``failed``, ``failure_time`` and ``initial_position`` and something failed);
+* ``revolved_3d.png`` (axisymmetric results, ``revolve``) - the (r, z) rings of the region of interest but
+  the water revolved about the z axis over 270 degrees (the quadrant facing the camera cut away, as in view_3d),
+  one point per two spacings of arc, coloured by material, failed ones in red;
 * ``animation.gif`` (on request) - one frame per snapshot of the cross-section,
   in the final step's frame and colour range: by material where rock failed, else
   by velocity magnitude (ANIMATION_SIZE pixels, ANIMATION_FRAME_S per frame).
@@ -74,7 +77,8 @@ class RenderError(RuntimeError):
 # == parent side (no pyvista, no VTK) ===========================================================
 def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: int = -1,
                   color_by: str = "material_id", material_names: Sequence[str] = (),
-                  mirror: Sequence[tuple[int, float]] = (), animation: bool = False) -> list[Path]:
+                  mirror: Sequence[tuple[int, float]] = (), animation: bool = False,
+                  revolve: bool = False) -> list[Path]:
     """Render PNG images of one step of a result file (and, on request, an animation of all steps).
 
     Parameters
@@ -96,6 +100,8 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
         half or quarter model shows as the full one (see :func:`mirror_planes`).
     animation
         Also write ``animation.gif``: one frame per step of the file.
+    revolve
+        Also write ``revolved_3d.png``: an axisymmetric (r, z) result revolved about the z axis.
 
     Returns
     -------
@@ -119,7 +125,8 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
     request = {"result": str(result_h5), "images_dir": str(images_dir), "dimension": int(dimension),
                "step": int(step), "color_by": str(color_by), "window_size": list(WINDOW_SIZE),
                "material_names": [str(name) for name in material_names],
-               "mirror": [[int(a), float(c)] for a, c in mirror], "animation": bool(animation)}
+               "mirror": [[int(a), float(c)] for a, c in mirror], "animation": bool(animation),
+               "revolve": bool(revolve)}
     reply = _run_child(["render", json.dumps(request)], timeout=RENDER_TIMEOUT_S)
     return [Path(p) for p in reply["images"]]
 
@@ -127,9 +134,10 @@ def render_images(result_h5: Path, images_dir: Path, *, dimension: int, step: in
 def mirror_planes(spec) -> list[tuple[int, float]]:
     """The symmetry planes of a scenario spec as (axis index, position [m]): x = 0 (and y = 0 in 3D) for
     the half / quarter waterjet model, a custom spec's ``symmetry_planes``."""
-    if spec.scenario == "waterjet":
-        return [(0, 0.0)] + ([(1, 0.0)] if spec.dimension == 3 else [])
-    return [("xyz".index(p.axis), float(p.position)) for p in getattr(spec, "symmetry_planes", ())]
+    if spec.scenario in ("waterjet", "pulsed_jet", "particle_jet"):  # the jet axis x = 0 (, y = 0)
+        return [(0, 0.0)] + ([(1, 0.0)] if spec.space_dimension == 3 else [])
+    axis = [(0, 0.0)] if spec.axisymmetric else []
+    return axis + [("xyz".index(p.axis), float(p.position)) for p in getattr(spec, "symmetry_planes", ())]
 
 
 @functools.cache
@@ -268,9 +276,34 @@ def _render(req: dict) -> list[Path]:
         images.append(scene.damage(out / "damage.png"))
     if scene.has_failure_history():
         images.append(scene.failure_map(out / "failure_map.png"))
+    if req.get("revolve"):
+        images.append(_revolved(scene).view_3d(out / "revolved_3d.png", "material_id"))
     if req.get("animation"):
         images.append(_animation(req, scene, n_steps, out / "animation.gif"))
     return images
+
+
+def _revolved(scene: _Scene) -> _Scene:
+    """The scene's simulated (r, z) particles inside its frame, water left out, as rings about the z axis over
+    270 degrees (angles 0 to 3 pi / 2: the quadrant x > 0, y < 0 stays open), a point every two spacings of arc."""
+    import numpy as np
+
+    points, data = scene.points[:scene.n_simulated], {k: np.asarray(v)[:scene.n_simulated] for k, v in scene.data.items()}
+    keep = scene.frame.contains(points) & (points[:, 0] >= 0.0)
+    if "material_id" in data and "water" in scene.material_names:  # the water would hide the crater
+        keep &= data["material_id"] != scene.material_names.index("water")
+    points, data = points[keep], {k: v[keep] for k, v in data.items()}
+    radius = points[:, 0]
+    copies = np.maximum(np.ceil(0.75 * np.pi * radius / scene.spacing).astype(int), 1)
+    owner = np.repeat(np.arange(len(points)), copies)
+    start = np.repeat(np.cumsum(copies) - copies, copies)
+    angle = 1.5 * np.pi * (np.arange(len(owner)) - start + 0.5) / copies[owner]
+    ring = np.column_stack([radius[owner] * np.cos(angle), radius[owner] * np.sin(angle), points[owner, 2]])
+    frame = _Frame([-scene.frame.hi[0], -scene.frame.hi[0], scene.frame.lo[2]],
+                   [scene.frame.hi[0], scene.frame.hi[0], scene.frame.hi[2]], scene.spacing)
+    return _Scene(points=ring, data={k: v[owner] for k, v in data.items()}, time=scene.time, step=scene.step,
+                  dimension=3, window_size=scene.window_size, spacing=scene.spacing, frame=frame,
+                  n_simulated=scene.n_simulated, mirrored=False, material_names=scene.material_names)
 
 
 def _scene(req: dict, step: int, frame: _Frame | None = None, window_size=None) -> _Scene:

@@ -19,7 +19,7 @@ def plot_trajectories(images_dir: Path, history: dict, surface_z: float, spec) -
         return []
     images_dir.mkdir(parents=True, exist_ok=True)
     centres = np.array([row[1] for row in history["rows"]])  # (snapshots, bodies, 3)
-    radial = centres[:, :, 0] if spec.dimension == 2 else np.hypot(centres[:, :, 0], centres[:, :, 1])
+    radial = centres[:, :, 0] if spec.space_dimension == 2 else np.hypot(centres[:, :, 0], centres[:, :, 1])
     fig, ax = plt.subplots(figsize=(6.4, 5.6), constrained_layout=True)
     half = 0.5 * spec.resolved_rock_width
     ax.axhline(surface_z * MM, color="#8c564b", lw=2, label="rock surface (t = 0)")
@@ -32,7 +32,7 @@ def plot_trajectories(images_dir: Path, history: dict, surface_z: float, spec) -
             ax.plot(radial[first, b] * MM, centres[first, b, 2] * MM, "x", ms=9, mew=2, color=colours[b])
     ax.plot([], [], "kx", ms=9, mew=2, label="first contact with rock")
     ax.set_xlim(0.0, half * MM)
-    ax.set_xlabel("distance from the jet axis [mm]" if spec.dimension == 3 else "x [mm]")
+    ax.set_xlabel("distance from the jet axis [mm]" if spec.space_dimension == 3 else "x [mm]")
     ax.set_ylabel("z [mm]")
     ax.set_title(f"Shot centre-of-mass paths ({history['bodies']} shot, {spec.jet_velocity:g} m/s, "
                  f"d = {spec.shot.diameter * MM:g} mm)")

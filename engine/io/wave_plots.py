@@ -111,4 +111,4 @@ def plot_waves(out_dir: Path, t, signals: dict, test_signals: dict, lines: dict,
     return [time_space(images / "time_space.png", t, signals, lines, waves),
             waveforms(images / "waveforms.png", t, signals, test_signals, lines, spec),
             stress_section(images / "stress_section.png", out_dir / "result.h5", spec.particle_spacing,
-                           spec.dimension, wanted, water_id)]
+                           spec.space_dimension, wanted, water_id)]

@@ -34,7 +34,10 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("density_rate_previous", 1, np.float64, "kg/(m^3 s)", False, False),
     FieldDef("pressure", 1, np.float64, "Pa", True),
     FieldDef("sound_speed", 1, np.float64, "m/s", False, False),  # at the current state (EOS pass), for the CFL
-    FieldDef("mass", 1, np.float64, "kg", True),
+    FieldDef("mass", 1, np.float64, "kg", True),  # axisymmetric: the whole ring's (engine.sph.axisymmetric)
+    # axisymmetric only: the mass per metre of ring circumference m / (2 pi r), the mass per metre of depth the
+    # (r, z) pair sums take a particle to carry, set every step from the ring's mass and radius; walls: rho dx^2
+    FieldDef("planar_mass", 1, np.float64, "kg/m", False, False),
     FieldDef("deviatoric_stress", 6, np.float64, "Pa", True),  # xx, yy, zz, xy, xz, yz
     FieldDef("deviatoric_stress_rate", 6, np.float64, "Pa/s", False, False),
     FieldDef("deviatoric_stress_rate_previous", 6, np.float64, "Pa/s", False, False),
@@ -130,6 +133,7 @@ DRHO_PREV = ROW["density_rate_previous"]
 PRES = ROW["pressure"]
 CSOUND = ROW["sound_speed"]
 MASS = ROW["mass"]
+PLANAR_MASS = ROW["planar_mass"]
 SDEV = ROW["deviatoric_stress"]
 DSDEV = ROW["deviatoric_stress_rate"]
 DSDEV_PREV = ROW["deviatoric_stress_rate_previous"]

@@ -16,24 +16,31 @@ AXES = {"x": 0, "y": 1, "z": 2}
 
 
 def _body_points(spec: CustomSpec, body) -> np.ndarray:
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     if isinstance(body, BoxBody):
         pts = geo.lattice_box(spec.vector(body.lower, "lower"), spec.vector(body.upper, "upper"), dx, dim)
     elif isinstance(body, SphereBody):
         pts = geo.lattice_ball(spec.vector(body.center, "center"), body.radius, dx, dim)
     else:
         pts = geo.lattice_cylinder(spec.vector(body.center, "center"), body.radius, body.length, dx, dim)
-    for plane in spec.symmetry_planes:  # the model lies above its planes: a crossing body is cut there
-        pts = pts[pts[:, AXES[plane.axis]] > plane.position]
+    for axis, position in _planes(spec):  # the model lies above its planes: a crossing body is cut there
+        pts = pts[pts[:, axis] > position]
     return pts
 
 
+def _planes(spec: CustomSpec) -> list[tuple[int, float]]:
+    """(axis index, position [m]) of the mirror planes: the spec's, and the axis x = 0 of an axisymmetric model."""
+    return [(0, 0.0)] * spec.axisymmetric + [(AXES[p.axis], p.position) for p in spec.symmetry_planes]
+
+
 def _wall_points(spec: CustomSpec, wall) -> np.ndarray:
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     if isinstance(wall, Tank):
-        return geo.tank_walls(spec.vector(wall.inner_lower, "inner_lower"),
-                              spec.vector(wall.inner_upper, "inner_upper"), wall.layers, dx, dim)
-    return geo.lattice_box(spec.vector(wall.lower, "lower"), spec.vector(wall.upper, "upper"), dx, dim)
+        pts = geo.tank_walls(spec.vector(wall.inner_lower, "inner_lower"),
+                             spec.vector(wall.inner_upper, "inner_upper"), wall.layers, dx, dim)
+    else:
+        pts = geo.lattice_box(spec.vector(wall.lower, "lower"), spec.vector(wall.upper, "upper"), dx, dim)
+    return pts[pts[:, 0] > 0.0] if spec.axisymmetric else pts  # no wall across the axis: its mirror is there
 
 
 def reference_velocity(spec: CustomSpec) -> float:
@@ -50,7 +57,7 @@ def applied_acceleration(spec: CustomSpec, points: np.ndarray, density: np.ndarr
     acc = np.zeros((len(points), 3))
     for load in spec.surface_loads:
         inside = geo.inside_box(points, spec.vector(load.lower, "lower"), spec.vector(load.upper, "upper"),
-                                spec.dimension)
+                                spec.space_dimension)
         acc[inside] += np.asarray(spec.vector(load.traction, "traction")) / (density[inside, None]
                                                                                * spec.particle_spacing)
     return acc if acc.any() else None
@@ -60,7 +67,7 @@ def build_custom(spec: CustomSpec) -> InitialState:
     """Particle set of a custom spec: walls first, then bodies in order (overlapping points dropped)."""
     v_ref = reference_velocity(spec)
     materials = build_material_table(spec.materials, v_ref)
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     blocks: list[ParticleBlock] = []
     placed = np.empty((0, 3))
     periodic_along_gravity = any(p.axis == "z" for p in spec.periodic)  # no free surface: no hydrostatic start
@@ -86,7 +93,7 @@ def build_custom(spec: CustomSpec) -> InitialState:
         blocks.append(ParticleBlock(points=pts, kind=DYNAMIC, material_id=mid, velocity=velocity, density=density,
                                     held=body.held, applied_acceleration=loaded, body=body.contact_body))
         placed = np.concatenate([placed, pts])
-    planes = [(AXES[p.axis], p.position) for p in spec.symmetry_planes]
+    planes = _planes(spec)
     domain = None
     if spec.domain is not None:
         domain = (np.array(spec.vector(spec.domain.lower, "lower")), np.array(spec.vector(spec.domain.upper, "u")))

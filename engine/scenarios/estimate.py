@@ -10,7 +10,7 @@ from engine.spec.pulsed_jet import PulsedJetSpec
 
 
 def _lattice_count(spec: CustomSpec, lower, upper) -> int:
-    axes = (0, 2) if spec.dimension == 2 else (0, 1, 2)
+    axes = (0, 2) if spec.space_dimension == 2 else (0, 1, 2)
     return math.prod(max(round((upper[a] - lower[a]) / spec.particle_spacing), 1) for a in axes)
 
 
@@ -20,7 +20,7 @@ def estimate_custom(spec: CustomSpec) -> int:
     for body in spec.bodies:
         if isinstance(body, BoxBody):
             total += _lattice_count(spec, spec.vector(body.lower, "l"), spec.vector(body.upper, "u"))
-        elif spec.dimension == 2:
+        elif spec.space_dimension == 2:
             total += round(math.pi * body.radius ** 2 / dx ** 2)
         else:
             total += round(math.pi * body.radius ** 2 * max(body.length, dx) / dx ** 3)
@@ -39,7 +39,7 @@ def estimate_custom(spec: CustomSpec) -> int:
 def estimate_waterjet(spec: WaterjetSpec) -> int:
     """Upper bound of the particles a waterjet run holds: rock and walls, and the jet cross-section times
     the layers of buffer (at most 4 kernel supports), column and released flow."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     radius = 0.5 * spec.nozzle_diameter
     per_layer = math.ceil(radius / dx) if dim == 2 else math.ceil(math.pi * radius ** 2 / 4 / dx ** 2) + 1
     cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
@@ -55,7 +55,7 @@ def estimate_waterjet(spec: WaterjetSpec) -> int:
 
 def estimate_pulsed_jet(spec: PulsedJetSpec) -> int:
     """Upper bound of the particles of a pulsed-jet run: rock and walls, and the slugs' bounding cylinders."""
-    dx, dim, slug = spec.particle_spacing, spec.dimension, spec.slug
+    dx, dim, slug = spec.particle_spacing, spec.space_dimension, spec.slug
     cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
     rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
     radius = 0.5 * slug.diameter
@@ -66,7 +66,7 @@ def estimate_pulsed_jet(spec: PulsedJetSpec) -> int:
 def estimate_particle_jet(spec: ParticleJetSpec) -> int:
     """Upper bound of the particles of a particle-jet run: rock and walls, and the jet column's bounding box
     (the shot take the place of the water they displace)."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     cols = round(0.5 * spec.resolved_rock_width / dx) + spec.wall_layers
     rows = round(spec.resolved_rock_depth / dx) + spec.wall_layers
     across = math.ceil(0.5 * spec.nozzle_diameter / dx) + 1

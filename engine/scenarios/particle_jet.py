@@ -55,14 +55,14 @@ def shot_volume(radius: float, dimension: int) -> float:
 def column_volume(spec: ParticleJetSpec) -> float:
     """Volume of the simulated part of the jet column [m^3] (2D: half the sheet, m^2; 3D: a quarter)."""
     radius = 0.5 * spec.nozzle_diameter
-    section = radius if spec.dimension == 2 else 0.25 * math.pi * radius ** 2
+    section = radius if spec.space_dimension == 2 else 0.25 * math.pi * radius ** 2
     return section * spec.column_length
 
 
 def shot_centres(spec: ParticleJetSpec) -> tuple[np.ndarray, np.ndarray]:
     """(centres (n, 3) [m], the part of each shot in the model (n,) [-]: 1 off the planes, 1/2 on one, 1/4 on
     the axis of a quarter model)."""
-    dx, dim, shot = spec.particle_spacing, spec.dimension, spec.shot
+    dx, dim, shot = spec.particle_spacing, spec.space_dimension, spec.shot
     a, radius = 0.5 * shot.diameter, 0.5 * spec.nozzle_diameter
     clearance = SHOT_CLEARANCE * dx
     bottom, top = spec.standoff, spec.standoff + spec.column_length
@@ -104,7 +104,7 @@ def ball_points(centre, radius: float, dx: float, dimension: int) -> np.ndarray:
 
 def jet_water_points(spec: ParticleJetSpec, centres: np.ndarray) -> np.ndarray:
     """Lattice points of the water column (x, y >= 0) outside every shot (half a spacing of clearance)."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     radius, a = 0.5 * spec.nozzle_diameter, 0.5 * spec.shot.diameter
     bottom = spec.standoff
     pts = geo.lattice_box((0.0, 0.0, bottom), (radius, radius, bottom + spec.column_length), dx, dim)
@@ -118,7 +118,7 @@ def jet_water_points(spec: ParticleJetSpec, centres: np.ndarray) -> np.ndarray:
 
 def build_particle_jet(spec: ParticleJetSpec) -> InitialState:
     """Particle set of a particle-jet spec."""
-    dx, dim, v = spec.particle_spacing, spec.dimension, spec.jet_velocity
+    dx, dim, v = spec.particle_spacing, spec.space_dimension, spec.jet_velocity
     water = MieGruneisenWater() if spec.water_model == "mie_gruneisen" else FluidMaterial(
         sound_speed=PHYSICAL_WATER_SOUND_SPEED)
     rock, steel = spec.rock_material(), spec.shot_material()

@@ -23,7 +23,7 @@ import numpy as np
 from engine.materials.build import build_material_table
 from engine.particles.fields import DYNAMIC
 from engine.scenarios import geometry as geo
-from engine.scenarios.rock_block import absorbing_faces, rock_blocks
+from engine.scenarios.rock_block import absorbing_faces, model_fraction, rock_blocks
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
 from engine.spec.materials import FluidMaterial, MieGruneisenWater
 from engine.spec.pulsed_jet import PulsedJetSpec
@@ -34,7 +34,7 @@ SHOCK_SLOPE = {"tait": 2.0, "mie_gruneisen": 2.56}  # s of U_s = c0 + s u_p: (ga
 
 def slug_points(spec: PulsedJetSpec) -> np.ndarray:
     """Lattice points (x, y >= 0) of every slug of the train."""
-    slug, dx, dim = spec.slug, spec.particle_spacing, spec.dimension
+    slug, dx, dim = spec.slug, spec.particle_spacing, spec.space_dimension
     radius = 0.5 * slug.diameter
     parts = []
     for k in range(slug.count):
@@ -93,7 +93,7 @@ def rock_wave_speeds(young_modulus: float, poisson_ratio: float, density: float)
 
 def build_pulsed_jet(spec: PulsedJetSpec) -> InitialState:
     """Particle set of a pulsed-jet spec."""
-    dx, dim, slug = spec.particle_spacing, spec.dimension, spec.slug
+    dx, dim, slug = spec.particle_spacing, spec.space_dimension, spec.slug
     water = MieGruneisenWater() if spec.water_model == "mie_gruneisen" else FluidMaterial(
         sound_speed=spec.water_sound_speed)
     rock = spec.rock_material()
@@ -123,7 +123,7 @@ def build_pulsed_jet(spec: PulsedJetSpec) -> InitialState:
         "water_sound_speed_m_s": water.sound_speed, "water_model": spec.water_model,
         "rock_wave_speeds": speeds, "water_hammer": water_hammer(spec, water.density, rock.density, speeds["p_wave_m_s"]),
         "rock_failure": rock.failure.model_dump(),
-        "model_fraction": "half (symmetry plane x=0)" if dim == 2 else "quarter (planes x=0, y=0)",
+        "model_fraction": model_fraction(spec),
         "probe_lines": {name: {"distance_m": line["distance"].tolist(), "points_m": line["points"].tolist()}
                         for name, line in lines.items()},
         "test_points_m": {name: list(p) for name, p in tests.items()},

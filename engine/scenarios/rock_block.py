@@ -29,3 +29,10 @@ def absorbing_faces(dimension: int, half_width: float, depth: float, thickness: 
     faces += [("y", "upper", half_width)] if dimension == 3 else []
     return [AbsorbingLayer(axis=a, side=side, face=face, thickness=thickness, materials=["rock"])
             for a, side, face in faces]
+
+
+def model_fraction(spec) -> str:
+    """What part of the full jet and block the model holds."""
+    if spec.axisymmetric:
+        return "(r, z) half-plane of rings about the jet axis (axisymmetric)"
+    return "half (symmetry plane x=0)" if spec.space_dimension == 2 else "quarter (planes x=0, y=0)"

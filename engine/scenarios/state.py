@@ -15,9 +15,10 @@ from engine.boundaries.symmetry import symmetry_planes
 from engine.integrate.loop import Buffers
 from engine.materials.dispatch import densities_at_pressures
 from engine.materials.table import IS_SOLID, RHO0, SOUND, MaterialTable
-from engine.particles.fields import DYNAMIC, WALL
+from engine.particles.fields import DYNAMIC, MASS, PLANAR_MASS, ROW, WALL
 from engine.particles.particle_set import allocate, set_field
 from engine.spec.models import ScenarioBase
+from engine.sph.axisymmetric import AXIS_FLOOR_CELLS, ring_factors
 from engine.sph.kernels import KERNELS, SUPPORT, kernel_value, normalisation
 from engine.sph.neighbours import CellGrid, make_grid
 from engine.sph.params import SolverParams
@@ -59,12 +60,14 @@ class InitialState:
 def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0, 0.0)) -> SolverParams:
     """SolverParams of a spec (h = smoothing_ratio dx)."""
     num = spec.numerics
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     kind = KERNELS[num.kernel]
     h = num.smoothing_ratio * dx
     sigma = normalisation(kind, dim, h)
     skin = num.neighbour_skin * SUPPORT * h
-    return SolverParams(dimension=dim, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, skin=skin,
+    return SolverParams(dimension=dim, axisymmetric=spec.axisymmetric,
+                        mass_row=PLANAR_MASS if spec.axisymmetric else MASS,
+                        axis_floor=AXIS_FLOOR_CELLS * dx if spec.axisymmetric else 0.0, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, skin=skin,
                         search_radius=SUPPORT * h + skin, spacing=dx,
                         particle_volume=dx ** dim, w_spacing=float(kernel_value(dx / h, kind, sigma)),
                         gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
@@ -92,6 +95,18 @@ def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[
     return lo, hi
 
 
+def _ring_facts(real: np.ndarray, ints: np.ndarray, n: int, dx: float) -> dict:
+    """The rings an axisymmetric model's dynamic particles stand for (engine.sph.axisymmetric)."""
+    dynamic = ints[ROW["kind"], :n] == DYNAMIC
+    volumes = ring_factors(real[ROW["position"]:ROW["position"] + 3, :n].T[dynamic], dx) * dx * dx
+    masses = real[MASS, :n][dynamic]
+    def span(values: np.ndarray) -> dict:
+        return {"min": float(values.min()), "max": float(values.max())} if len(values) else {}
+
+    return {"particle": "a ring about the z axis: volume 2 pi r dx^2, mass 2 pi r rho dx^2 (r at least dx / 4)",
+            "ring_volume_m3": span(volumes), "ring_mass_kg": span(masses), "dynamic_mass_kg": float(masses.sum())}
+
+
 def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: MaterialTable, *,
              planes: list[tuple[int, float]], domain: tuple[np.ndarray, np.ndarray] | None,
              extra_capacity: int = 0, repulsion=(0.0, 0.0), resolved: dict | None = None,
@@ -108,7 +123,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
     points = np.concatenate([b.points for b in blocks])
     n = len(points)
     support = SUPPORT * spec.numerics.smoothing_ratio * spec.particle_spacing
-    lo, hi = domain if domain is not None else default_domain(points, support, spec.dimension)
+    lo, hi = domain if domain is not None else default_domain(points, support, spec.space_dimension)
     prm = solver_params(spec, lo, hi, repulsion)
     periodic = periodic or []
     faces = planes + [(axis, lo_) for axis, lo_, _ in periodic] + [(axis, hi_) for axis, _, hi_ in periodic]
@@ -130,6 +145,8 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         set_field(real, ints, "velocity", np.tile(b.velocity, (count, 1)), start)
         set_field(real, ints, "density", rho, start)
         mass = rho * prm.particle_volume if b.mass is None else np.broadcast_to(b.mass, (count,))
+        if spec.axisymmetric and b.kind != WALL:  # the ring's (engine.sph.axisymmetric)
+            mass = mass * ring_factors(b.points, spec.particle_spacing)
         set_field(real, ints, "mass", mass, start)
         set_field(real, ints, "phase", np.full(count, b.phase), start)
         set_field(real, ints, "material_id", np.full(count, b.material_id), start)
@@ -141,7 +158,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
         if b.applied_acceleration is not None:
             set_field(real, ints, "applied_acceleration", b.applied_acceleration, start)
         start += count
-    grid = make_grid(lo, hi, prm.search_radius, spec.dimension)
+    grid = make_grid(lo, hi, prm.search_radius, spec.space_dimension)
     buffers = Buffers(real=real, ints=ints, art_stress=np.zeros((6, capacity)), cells=np.empty(capacity, np.int64),
                       order=np.empty(capacity, np.int64), scratch=np.empty(capacity),
                       counts=np.empty(grid.start.size + 1, np.int64),
@@ -157,5 +174,7 @@ def assemble(spec: ScenarioBase, blocks: list[ParticleBlock], materials: Materia
             len(b.points) for b in blocks if b.kind == WALL)), "capacity": capacity,
         "sound_speed_m_s": {name: float(materials.table[i, SOUND]) for i, name in enumerate(materials.names)},
         "domain_lower_m": lo.tolist(), "domain_upper_m": hi.tolist(), **(resolved or {})}
+    if spec.axisymmetric:
+        info["axisymmetric"] = _ring_facts(real, ints, n, spec.particle_spacing)
     return InitialState(spec=spec, buffers=buffers, n=n, materials=materials, params=prm, grid=grid,
                         geometry=geometry, probe_names=[p.name for p in spec.probes], resolved=info)

@@ -22,10 +22,11 @@ from engine.materials.dispatch import density_at_pressure
 from engine.materials.table import POROSITY
 from engine.particles.fields import DYNAMIC, INFLOW, PORE_WATER
 from engine.scenarios import geometry as geo
-from engine.scenarios.rock_block import absorbing_faces, rock_blocks
+from engine.scenarios.rock_block import absorbing_faces, model_fraction, rock_blocks
 from engine.scenarios.state import InitialState, ParticleBlock, assemble
 from engine.spec.materials import FluidMaterial
 from engine.spec.models import WaterjetSpec
+from engine.sph.axisymmetric import ring_factors
 from engine.sph.kernels import SUPPORT
 
 BUFFER_SUPPORTS = 2  # nozzle buffer length in kernel supports (the released front sees a full support)
@@ -38,7 +39,7 @@ def _in_disc(points: np.ndarray, radius: float, dimension: int) -> np.ndarray:
 
 def _jet_points(spec: WaterjetSpec, z_lo: float, z_hi: float) -> np.ndarray:
     """Lattice points of the jet cross-section (x, y >= 0) between z_lo and z_hi (cell-centred)."""
-    dx, dim, r = spec.particle_spacing, spec.dimension, 0.5 * spec.nozzle_diameter
+    dx, dim, r = spec.particle_spacing, spec.space_dimension, 0.5 * spec.nozzle_diameter
     pts = geo.lattice_box((0.0, 0.0, z_lo), (r, r, z_hi), dx, dim)
     return pts[_in_disc(pts, r, dim)]
 
@@ -56,7 +57,7 @@ def pore_points(spec: WaterjetSpec) -> np.ndarray:
     sat = spec.saturation
     if sat.state == "dry":
         return np.empty((0, 3))
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     half, depth = 0.5 * spec.resolved_rock_width, spec.resolved_rock_depth
     pts = geo.lattice_box((-0.5 * dx, -0.5 * dx, -depth + 0.5 * dx),
                           (half - 0.5 * dx, half - 0.5 * dx, -0.5 * dx), dx, dim)
@@ -90,7 +91,7 @@ def jet_geometry(spec: WaterjetSpec) -> dict:
 
 def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
     """Escape box: water splashing at up to the jet speed for the run stays inside (plus 4 supports)."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     reach = jet["velocity"] * spec.end_time + 4.0 * jet["support"]
     half = 0.5 * spec.resolved_rock_width + spec.wall_layers * dx
     top = spec.standoff + jet["buffer"]
@@ -103,7 +104,7 @@ def _domain(spec: WaterjetSpec, jet: dict) -> tuple[np.ndarray, np.ndarray]:
 
 def build_waterjet(spec: WaterjetSpec) -> InitialState:
     """Particle set of a waterjet spec."""
-    dx, dim = spec.particle_spacing, spec.dimension
+    dx, dim = spec.particle_spacing, spec.space_dimension
     jet = jet_geometry(spec)
     v = jet["velocity"]
     water = FluidMaterial(sound_speed=spec.resolved_water_sound_speed)
@@ -118,6 +119,11 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
     rho_pore = float(density_at_pressure(sat.initial_pore_pressure, 0.0, materials.table[w_id]))
     pore_mass = sat.porosity * water.density * dx ** dim  # the water of one cell's pore space [kg (/m in 2D)]
     pore_masses = pore_mass * pore_mass_factors(pores, dx, dim)
+    # reported masses and volumes: assembly turns each site's into its ring's (engine.sph.axisymmetric)
+    pore_total, rock_cells = float(pore_masses.sum()), len(rock_pts) * dx ** dim
+    if spec.axisymmetric:
+        pore_total = float((pore_masses * ring_factors(pores, dx)).sum())
+        rock_cells = float(ring_factors(rock_pts, dx).sum()) * dx ** dim
     if len(pores):
         materials.table[r_id, POROSITY] = sat.porosity  # the pore space S_r is measured in (Bishop 1959)
         blocks.append(ParticleBlock(points=pores, kind=DYNAMIC, material_id=w_id,
@@ -143,13 +149,14 @@ def build_waterjet(spec: WaterjetSpec) -> InitialState:
         "nozzle_buffer_length_m": jet["buffer"], "rock_width_m": 2 * half, "rock_depth_m": depth,
         "rock_particles": len(rock_pts), "repulsion_strength_m2_s2": repulsion[0],
         "repulsion_range_m": repulsion[1], "rock_failure": rock.failure.model_dump(),
-        "model_fraction": "half (symmetry plane x=0)" if dim == 2 else "quarter (planes x=0, y=0)",
+        "model_fraction": model_fraction(spec),
         "saturation": {"state": sat.state, "pattern": sat.pattern if sat.state == "saturated" else None,
                        "porosity": sat.porosity, "pore_water_particles": len(pores),
                        "pore_particle_mass_kg": pore_mass if len(pores) else 0.0,
-                       "pore_water_mass_kg": float(pore_masses.sum()),
-                       "pore_water_mass_unit": "kg per m thickness (2D)" if dim == 2 else "kg",
-                       "water_volume_fraction": float(pore_masses.sum()) / (water.density * len(rock_pts) * dx ** dim),
+                       "pore_water_mass_kg": pore_total,
+                       "pore_water_mass_unit": "kg per m thickness (2D)" if dim == 2 and not spec.axisymmetric
+                       else "kg",
+                       "water_volume_fraction": pore_total / (water.density * rock_cells),
                        "initial_pore_pressure_pa": sat.initial_pore_pressure},
     }
     state = assemble(spec, blocks, materials, planes=planes, domain=_domain(spec, jet),

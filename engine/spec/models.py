@@ -131,7 +131,9 @@ class PeriodicAxis(Frozen):
 class SurfaceLoad(Frozen):
     """A dead surface traction (force per unit area, fixed in magnitude and direction from t = 0) on the body
     particles inside a box, normally one surface row: each carries t dx^(dim-1), its face area times t
-    (per unit thickness in 2D), as the applied acceleration t / (rho dx) (engine.scenarios.custom)."""
+    (per unit thickness in 2D), as the applied acceleration t / (rho dx) (engine.scenarios.custom). Axisymmetric:
+    each ring's face is 2 pi r dx, exact for a face normal to z; a face normal to r lies at r -+ dx/2, so there
+    the force is (r -+ dx/2) / r of the face's."""
 
     lower: Vector = Field(description="Lower corner of the box whose body particles are loaded [m].")
     upper: Vector = Field(description="Upper corner [m].")
@@ -186,7 +188,10 @@ class ScenarioBase(Frozen):
                                                   "run.wall_time_s")
 
     title: str = Field("", max_length=200, description="Free text shown in outputs.")
-    dimension: Literal[2, 3] = Field(2, description="2 (x–z plane, plane strain for solids) or 3.")
+    dimension: Literal[2, 3, "axisymmetric"] = Field(2, description="2 (x–z plane, plane strain for solids), 3, "
+                                                     "or \"axisymmetric\": the (r, z) half-plane x = r >= 0 "
+                                                     "of a body of revolution about the z axis, each particle "
+                                                     "a ring (engine.sph.axisymmetric).")
     particle_spacing: float = Field(gt=0, description="Lattice spacing dx [m].")
     end_time: float = Field(gt=0, description="Simulated time to reach [s].")
     output_interval: float = Field(gt=0, description="Simulated time between snapshots [s].")
@@ -198,6 +203,16 @@ class ScenarioBase(Frozen):
     sample_interval: float | None = Field(None, gt=0, description="Simulated time between time-series rows "
                                           "(timeseries.csv: totals and probes) [s]; None: output_interval / 20.",
                                           json_schema_extra=ADVANCED)
+
+    @property
+    def space_dimension(self) -> int:
+        """Coordinates a particle moves in: 2 for plane and axisymmetric models, 3 for 3D."""
+        return 3 if self.dimension == 3 else 2
+
+    @property
+    def axisymmetric(self) -> bool:
+        """True for the (r, z) model of a body of revolution."""
+        return self.dimension == "axisymmetric"
 
     @property
     def ambient_pressure(self) -> float:
@@ -219,9 +234,9 @@ class ScenarioBase(Frozen):
         """A spec vector as (x, y, z) [same unit]; 2D vectors (x, z) get y = 0."""
         if v is None:
             return (0.0, 0.0, 0.0)
-        if len(v) != self.dimension:
-            raise ValueError(f"{name}: needs {self.dimension} components, got {len(v)}")
-        return (v[0], 0.0, v[1]) if self.dimension == 2 else (v[0], v[1], v[2])
+        if len(v) != self.space_dimension:
+            raise ValueError(f"{name}: needs {self.space_dimension} components, got {len(v)}")
+        return (v[0], 0.0, v[1]) if self.space_dimension == 2 else (v[0], v[1], v[2])
 
 
 class CustomSpec(ScenarioBase):
@@ -267,10 +282,14 @@ class CustomSpec(ScenarioBase):
                              + [(f"surface_loads.{k}", ld.lower, ld.upper) for k, ld in enumerate(self.surface_loads)]):
             if any(a >= b for a, b in zip(lo, hi)):
                 raise ValueError(f"{name}: lower corner must be below the upper corner in every axis")
-        if self.dimension == 2 and any(p.axis == "y" for p in self.symmetry_planes):
+        if self.axisymmetric and (any(p.axis == "x" for p in self.symmetry_planes)
+                                  or any(p.axis == "x" for p in self.periodic)):
+            raise ValueError("symmetry_planes: the axis r = 0 (x = 0) is an axisymmetric model's mirror already; "
+                             "no other plane or periodic axis on x")
+        if self.space_dimension == 2 and any(p.axis == "y" for p in self.symmetry_planes):
             raise ValueError("symmetry_planes: axis 'y' needs dimension 3")
         for k, layer in enumerate(self.absorbing_layers):
-            if self.dimension == 2 and layer.axis == "y":
+            if self.space_dimension == 2 and layer.axis == "y":
                 raise ValueError(f"absorbing_layers.{k}.axis: 'y' needs dimension 3")
             unknown = sorted(set(layer.materials) - set(self.materials))
             if unknown:
@@ -283,13 +302,13 @@ class CustomSpec(ScenarioBase):
 
     def _check_periodic(self) -> None:
         support = 4.0 * self.numerics.smoothing_ratio * self.particle_spacing  # 2h kernels, both sides
-        index = {"x": 0, "y": 1, "z": 2 if self.dimension == 3 else 1}
+        index = {"x": 0, "y": 1, "z": 2 if self.space_dimension == 3 else 1}
         regions = [(f"bodies.{k}", b.lower, b.upper) for k, b in enumerate(self.bodies) if isinstance(b, BoxBody)]
         regions += [(f"walls.{k}", getattr(w, "lower", getattr(w, "inner_lower", None)),
                      getattr(w, "upper", getattr(w, "inner_upper", None))) for k, w in enumerate(self.walls)]
         for k, p in enumerate(self.periodic):
             name = f"periodic.{k}"
-            if self.dimension == 2 and p.axis == "y":
+            if self.space_dimension == 2 and p.axis == "y":
                 raise ValueError(f"{name}.axis: 'y' needs dimension 3")
             if any(s.axis == p.axis for s in self.symmetry_planes) or [q.axis for q in self.periodic].count(p.axis) > 1:
                 raise ValueError(f"{name}.axis: {p.axis!r} already has a symmetry plane or periodic axis")

@@ -30,7 +30,6 @@ from engine.particles.fields import (
     BODY,
     COMPRESSION,
     FREE_SLIP,
-    MASS,
     MAT,
     PHASE,
     PORE_WATER,
@@ -252,7 +251,7 @@ def solid_contact(real, i, row_i, row_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy,
     if overlap > 0.0:
         mod_i, mod_j = row_i[RHO0] * row_i[SOUND] ** 2, row_j[RHO0] * row_j[SOUND] ** 2
         stiffness = 2.0 * mod_i * mod_j / (mod_i + mod_j) * (prm.spacing if prm.dimension == 3 else 1.0)
-        push = stiffness * overlap / (real[MASS, i] * r)
+        push = stiffness * overlap / (real[prm.mass_row, i] * r)
         ax, ay, az = push * dx, push * dy, push * dz
         de = -0.5 * (ax * vx + ay * vy + az * vz)
     ax -= m_j * pi_ij * gx

@@ -9,7 +9,10 @@ import numpy as np
 class SolverParams(NamedTuple):
     """Scalars of one run, SI units."""
 
-    dimension: int  # 2 (x–z plane) or 3
+    dimension: int  # 2 (x–z plane; axisymmetric: the (r, z) half-plane) or 3
+    axisymmetric: bool  # rings about the z axis (engine.sph.axisymmetric)
+    mass_row: int  # the real row pair sums read as a particle's mass: MASS, or PLANAR_MASS when axisymmetric
+    axis_floor: float  # smallest radius [m] of the axisymmetric ring terms (dx / 4); 0 otherwise
     kernel: int  # engine.sph.kernels.CUBIC_SPLINE or WENDLAND_C2
     h: float  # smoothing length [m]
     sigma: float  # kernel normalisation [1/m^dim]

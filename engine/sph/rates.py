@@ -36,7 +36,6 @@ from engine.particles.fields import (
     DYNAMIC,
     GPLANE,
     KIND,
-    MASS,
     MAT,
     POS,
     PPORE,
@@ -50,7 +49,7 @@ from engine.particles.fields import (
     WALL,
     XSPH,
 )
-from engine.sph import hourglass, pairs, velocity_gradient
+from engine.sph import axisymmetric, hourglass, pairs, velocity_gradient
 from engine.sph.kernels import kernel_dwdr, kernel_value
 from engine.sph.neighbours import BLOCK, neighbour_rows
 from engine.sph.pair_terms import artificial_viscosity, compression_fraction
@@ -130,7 +129,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
     porous_i = solid_i and row_i[POROSITY] > 0.0
     # pore-water sums (V_a W_ia, V_a p_a W_ia) and the rock volume S_r is measured in (V_j W_ij, i included)
     sums[pairs.PORE_W] = sums[pairs.PORE_PW] = 0.0
-    sums[pairs.SOLID_W] = kernel_value(0.0, prm.kernel, prm.sigma) * real[MASS, i] / rho_i if porous_i else 0.0
+    sums[pairs.SOLID_W] = kernel_value(0.0, prm.kernel, prm.sigma) * real[prm.mass_row, i] / rho_i if porous_i else 0.0
+    radius_i = max(xi, prm.axis_floor)  # axisymmetric: the ring's radius
     n_pairs = 0
     wetted = False  # a water neighbour (jet or pore water): the stress rate then takes the raw gradient
     n_ranges = neighbour_rows(xi, yi, zi, grid, prm.search_radius, ranges)
@@ -150,8 +150,11 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
                 vx, vy, vz = vxi - real[VBC, j], vyi - real[VBC + 1, j], vzi - real[VBC + 2, j]
             cls = pairs.pair_class(classes, ints, i, j, wall_j)
             row_j = row_i if wall_j else table[ints[MAT, j]]
-            rho_j, m_j = real[RHO, j], real[MASS, j]  # walls: set from their extrapolated pressure
+            rho_j, m_j = real[RHO, j], real[prm.mass_row, j]  # walls: set from their extrapolated pressure
             vdotg = vx * gx + vy * gy + vz * gz
+            if prm.axisymmetric:  # continuity's cylindrical form (engine.sph.axisymmetric)
+                vdotg = axisymmetric.ring_velocity_dot_gradient(real, j, vxi, vzi, vx, vz, gx, gz, radius_i,
+                                                                prm.axis_floor)
             pi_ij = artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j)
             if pi_ij != 0.0 and solid_i and (cls == pairs.SOLID_SOLID or cls == pairs.WALL_PAIR):
                 pi_ij *= pairs.debris_viscosity_scale(real, ints, i, j, wall_j)
@@ -187,6 +190,11 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
             sx += share[6]
             sy += share[7]
             sz += share[8]
+    hoop = 0.0
+    if prm.axisymmetric and solid_i:  # the ring force and hoop strain rate (engine.sph.axisymmetric)
+        a_r, a_z, hoop = axisymmetric.ring_terms(real, i, radius_i)
+        ax += a_r
+        az += a_z
     real[ACC, i], real[ACC + 1, i], real[ACC + 2, i] = ax, ay, az
     real[DRHO, i] = div + drho
     real[XSPH, i] = prm.xsph_epsilon * sx
@@ -200,6 +208,8 @@ def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i,
             _hourglass_control(real, i, row_i, grad_v, moment, hg, hg_mats)
         if not wetted:  # engine.sph.velocity_gradient: the correction is unstable against water
             velocity_gradient.correct(grad_v, moment, s_full)  # s_full: scratch for L^-1 until filled below
+        if prm.axisymmetric:
+            grad_v[1, 1] = hoop  # theta is the plane model's y: the hoop strain rate v_r / r
         real[COMPRESSION_NEXT, i] = compression_fraction(grad_v, row_i[SOUND], h)
         full_tensor(real[SDEV:SDEV + 6, i], s_full)
         real[DSTRAIN, i] = jaumann_rate(s_full, grad_v, row_i[SHEAR], ds)

@@ -28,6 +28,7 @@ COARSEN = {  # example -> factor on its particle_spacing [-]
     # 0.25 mm, 4 cells across the nozzle: the coarsest the waterjet spec accepts (metrics.json warns)
     "waterjet_2d": 2.5,
     "waterjet_saturated_2d": 2.5,
+    "waterjet_axisymmetric": 2.5,
     "waterjet_saturated_3d": 2.5,
     "pulsed_jet_2d": 2.0,  # 0.2 mm: 5 particles across the slug
     "pulsed_jet_3d": 2.0,  # 0.25 mm: 4 across the slug, the coarsest its spec accepts (the physics is a long test)

@@ -177,3 +177,15 @@ def test_impact_series_extremes():
     assert series_extreme(rows, columns, "impact_rock_sigma_zz", np.nanmin) == -2.0e8
     assert series_extreme(rows[:1], columns, "impact_water_pressure", np.nanmax) is None
     assert series_extreme(rows, ["time"], "impact_water_pressure", np.nanmax) is None
+
+
+def test_axisymmetric_crater_is_measured_by_revolution():
+    """The columnar crater above as rings (engine.sph.axisymmetric): a ring cell at r0 holds 2 pi r0 dx^2;
+    the axis column (r0 = 0.5) and the top-layer ring at 1.5 together open a disc of radius 2."""
+    pos0 = _lattice()
+    removed = (pos0[:, 0] < 1.0) & (pos0[:, 2] > -3.0)
+    removed |= (pos0[:, 0] < 2.0) & (pos0[:, 2] > -1.0)
+    g = crater_geometry(pos0, removed, 1.0, 2, axisymmetric=True)
+    assert g["depth_m"] == 3.0 and g["entrance_diameter_m"] == 4.0
+    assert g["volume"] == pytest.approx(2 * np.pi * (3 * 0.5 + 1.5))  # three axis rings and one at r0 = 1.5
+    assert g["entrance_equivalent_diameter_m"] == pytest.approx(4.0)  # annuli 0-1 and 1-2: a disc of radius 2

@@ -1,4 +1,5 @@
 """Spec contract: frozen, unknown fields rejected with the field named, overrides, schema export."""
+import numpy as np
 import pytest
 from pydantic import ValidationError
 
@@ -82,3 +83,24 @@ def test_a_sphere_body_is_a_ball_of_lattice_points_cut_at_the_symmetry_planes():
     volume = 4.0 / 3.0 * 3.141592653589793 * 1e-9 / 1e-12  # lattice cells in the ball
     assert abs(whole.n / volume - 1.0) < 0.03, whole.n
     assert quarter.n == whole.n // 4
+
+
+def test_axisymmetric_dimension():
+    """dimension = "axisymmetric" (issue 18): (r, z) vectors, rings of mass 2 pi r rho dx^2 about the mirror
+    x = 0, and no second plane on x; particle_jet does not offer it."""
+    from engine.particles.fields import ROW
+    from engine.scenarios import build
+    spec = parse_spec({**BASE, "dimension": "axisymmetric", "gravity": 0.0})
+    assert spec.axisymmetric and spec.space_dimension == 2 and spec.vector((0.1, 0.2), "v") == (0.1, 0.0, 0.2)
+    state = build(spec)
+    n, real = state.n, state.buffers.real
+    x = real[ROW["position"], :n]
+    assert x.min() > 0.0 and list(state.geometry.symmetry.axis) == [0]
+    mass = real[ROW["mass"], :n]
+    assert mass == pytest.approx(2 * np.pi * x * 1000.0 * 0.01 ** 2)
+    assert state.resolved["axisymmetric"]["dynamic_mass_kg"] == pytest.approx(np.pi * 0.1 ** 2 * 0.1 * 1000.0)
+    assert "symmetry_planes" in _text({**BASE, "dimension": "axisymmetric",
+                                       "symmetry_planes": [{"axis": "x", "position": 0.0}]})
+    pj = {"scenario": "particle_jet", "dimension": "axisymmetric", "particle_spacing": 1e-4, "end_time": 1e-5,
+          "output_interval": 1e-5}
+    assert "not offered for particle_jet" in _text(pj)

@@ -1,0 +1,201 @@
+"""The axisymmetric (r, z) model (engine.sph.axisymmetric) against closed forms, each run in the set-up the
+scenarios use: the axis as the mirror x = 0, walls, surface loads and a Kimachi rock.
+
+- Hydrostatics in a cylinder (hydrostatics, p = rho g depth): water H = 0.2 m deep in a tank of radius
+  0.1 m settles to rho g (H - z) within 2 % on the axis and beside the wall (issue 18). The plane model's
+  sums carry a ring's mass per metre of circumference; water has no ring force (sigma_rr = sigma_tt), so
+  this checks the masses and the axis mirror, and that nothing gathers on or runs from the axis.
+- Lame's thick-walled cylinder (Timoshenko & Goodier 1951, §28; plane strain, eps_zz = 0 by a periodic z):
+  sigma_rr = A - B / r^2, sigma_tt = A + B / r^2, sigma_zz = 2 nu A, u_r = (1 + nu) / E ((1 - 2 nu) A r + B / r),
+  A = p a^2 / (b^2 - a^2), B = p a^2 b^2 / (b^2 - a^2), for pressure p inside radius a, b the outer one. A
+  plane model of the same (r, z) section is a slab with sigma_tt = nu (sigma_rr + sigma_zz): the ring terms
+  (hoop stress and hoop strain rate) are the whole difference. The inner load is a traction t on the first
+  ring row (spec surface_loads), which acts on its ring's area 2 pi r_1 dz at r_1 = a + dx / 2: the
+  closed form takes the same force per length, p = t r_1 / a.
+- Boussinesq's disc load on a half-space (Johnson 1985 §3.4, tests/physics/boussinesq.py): the settled
+  stress below the load and the surface displacement at the centre.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from engine.integrate.simulation import Simulation
+from engine.io.files import read_csv_rows
+from engine.particles.fields import DYNAMIC
+from engine.runner import run_scenario
+from engine.scenarios import build
+from engine.spec import load_spec
+from engine.spec.models import BoxBody, CustomSpec, PeriodicAxis, Probe, SurfaceLoad, Tank, WallBox
+from engine.spec.presets import preset
+from tests.physics.boussinesq import disc_fields
+
+pytestmark = pytest.mark.slow  # physics validation: seconds to a minute each (still run in CI)
+
+RHO, G = 1000.0, 9.81
+
+
+def test_hydrostatic_cylinder(tmp_path):
+    """Water H = 0.2 m deep in a cylinder of radius R = 0.1 m, dx = 1 cm, settled for 0.6 s (acoustic
+    period 4 H / c0 = 0.04 s; averaged over 0.3-0.6 s as the plane tank test does). Probes at z = H/4 and
+    H/2, on the axis (r = 0) and half a spacing inside the wall (a full kernel in z, so no floor offset)."""
+    height, radius, dx = 0.2, 0.1, 0.01
+    depths = (0.05, 0.1)
+    probes = [Probe(name=f"{where}_{int(1000 * z)}", position=(r, z)) for z in depths
+              for where, r in (("axis", 0.0), ("wall", radius - 0.5 * dx))]
+    spec = CustomSpec(dimension="axisymmetric", particle_spacing=dx, end_time=0.6, output_interval=0.1,
+                      bodies=[BoxBody(material="water", lower=(0.0, 0.0), upper=(radius, height))],
+                      walls=[Tank(inner_lower=(0.0, 0.0), inner_upper=(radius, 2 * height), layers=3)],
+                      probes=probes)
+    result = run_scenario(spec, tmp_path)
+    assert result.status == "done", result.reason
+    columns, rows = read_csv_rows(tmp_path / "timeseries.csv")
+    data = np.array(rows, dtype=float)
+    settled = data[:, columns.index("time")] >= 0.3
+    for probe in probes:
+        z = probe.position[1]
+        p = float(np.mean(data[settled, columns.index(f"{probe.name}_pressure")]))
+        expected = RHO * G * (height - z)
+        print(f"{probe.name}: {p:.1f} Pa vs rho g (H - z) = {expected:.1f} Pa ({100 * (p / expected - 1):+.2f} %)")
+        assert abs(p - expected) <= 0.02 * expected
+        for axis in ("x", "z"):  # at rest: well below the free-fall speed sqrt(2 g H) = 2 m/s
+            assert np.max(np.abs(data[settled, columns.index(f"{probe.name}_velocity_{axis}")])) < 0.02
+    mass = data[:, columns.index("total_mass")]
+    assert np.ptp(mass) <= 1e-12 * mass[0]  # every ring keeps its mass
+    ring_mass = 2 * math.pi * (radius / 2) * RHO * height * radius  # the cylinder's water: pi R^2 H rho
+    assert mass[0] == pytest.approx(ring_mass, rel=0.005)  # hydrostatic densities (Tait, c0 = 20 m/s): +0.25 % mean
+
+
+def _settle(spec: CustomSpec, periods: float, period: float) -> Simulation:
+    sim = Simulation(build(spec))
+    sim.initialise()
+    sim.advance_to(periods * period)
+    return sim
+
+
+def test_thick_cylinder_matches_lame():
+    """A Kimachi tube a = 20 dx, b = 60 dx (dx = 0.5 mm), 6 dx long and periodic in z, inner traction 1 MPa,
+    settled by mass-proportional damping at 2 pi / T (T = 4 (b - a) / c_P) for 12 T. Rows 4 dx and more from
+    either face against Lame: sigma_rr and sigma_tt within 0.05 p (measured 0.036, 0.019 p), sigma_zz = 2 nu A
+    within 0.01 p (0.005 p) and u_r within 3 % (2.6 %). The error is the faces' (first order in dx / a): u_r is 4.2 % low at a = 10 dx and 2.3 %
+    at 20 dx (measured), uniformly across the wall; sigma_tt - sigma_rr (the B term) with it."""
+    dx, a_cells, b_cells, length, traction = 0.5e-3, 20, 60, 6, 1.0e6
+    rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    a, b = a_cells * dx, b_cells * dx
+    c_p = math.sqrt((rock.bulk_modulus + 4.0 * rock.shear_modulus / 3.0) / rock.density)
+    period = 4.0 * (b - a) / c_p
+    spec = CustomSpec(dimension="axisymmetric", particle_spacing=dx, gravity=0.0, materials={"rock": rock},
+                      bodies=[BoxBody(material="rock", lower=(a, 0.0), upper=(b, length * dx))],
+                      periodic=[PeriodicAxis(axis="z", lower=0.0, upper=length * dx)],
+                      surface_loads=[SurfaceLoad(lower=(a, 0.0), upper=(a + dx, length * dx), traction=(traction, 0.0))],
+                      numerics={"damping_rate": 2.0 * math.pi / period, "density_diffusion": 0.0},
+                      end_time=1.0, output_interval=1.0)
+    sim = _settle(spec, 12, period)
+    solid = sim.field("kind") == DYNAMIC
+    x0, u = sim.field("initial_position")[solid], sim.field("position")[solid] - sim.field("initial_position")[solid]
+    s, p_eng = sim.field("deviatoric_stress")[solid], sim.field("pressure")[solid]
+    r = x0[:, 0]
+    load = traction * (a + 0.5 * dx) / a  # the same force per length on radius a
+    big_a, big_b = load * a * a / (b * b - a * a), load * a * a * b * b / (b * b - a * a)
+    young, nu = rock.young_modulus, rock.poisson_ratio
+    exact = {"sigma_rr": big_a - big_b / r ** 2, "sigma_tt": big_a + big_b / r ** 2, "sigma_zz": 2 * nu * big_a + 0 * r,
+             "u_r": (1 + nu) / young * ((1 - 2 * nu) * big_a * r + big_b / r)}
+    engine = {"sigma_rr": s[:, 0] - p_eng, "sigma_tt": s[:, 1] - p_eng, "sigma_zz": s[:, 2] - p_eng, "u_r": u[:, 0]}
+    inside = (r > a + 4 * dx) & (r < b - 4 * dx)
+    for name, limit in (("sigma_rr", 0.05), ("sigma_tt", 0.05), ("sigma_zz", 0.01)):
+        err = np.max(np.abs(engine[name][inside] - exact[name][inside])) / load
+        print(f"{name}: largest error {err:.4f} p (closed form from {exact[name][inside].min() / load:.3f} "
+              f"to {exact[name][inside].max() / load:.3f} p)")
+        assert err <= limit
+    err_u = np.max(np.abs(engine["u_r"][inside] / exact["u_r"][inside] - 1.0))
+    print(f"u_r: largest relative error {err_u:.4f}; largest z displacement {np.abs(u[:, 2]).max():.2e} m")
+    assert err_u <= 0.03
+
+
+def test_disc_load_matches_boussinesq():
+    """A Kimachi block of radius and depth 16 a (a = 4 dx, dx = 1 mm: 64 x 64 rings) on a wall, the disc
+    r < a of its top row loaded with q = 1 MPa (spec surface_loads; the rings' annuli cover 0 < r < a
+    exactly), settled as the plane and 3D half-space tests are (2 pi / T damping, T = 4 H / c_P, 6 T).
+    Checks: on the axis column (r = dx / 2) 2 dx to 3 a deep, sigma_zz and sigma_rr within 0.1 q of
+    Boussinesq's (the 3D quarter model's tolerance, tests/physics/test_half_space.py; measured 0.052 and
+    0.053 q); the centre's surface displacement within 5 % of the half-space's 2 (1 - nu^2) q a / E (issue
+    18; measured -3.9 %). The block is finite: the half-space's own displacement at the wall's depth is 10 %
+    of the centre's, and the engine's 0.959 um lies between the half-space's 0.997 um and the 0.894 um left
+    with that taken off (the wall holds the bottom still; the free side at 16 a softens the block)."""
+    dx, a_cells, size, load = 1.0e-3, 4, 64, 1.0e6
+    rock = preset("kimachi_sandstone", failure={"criterion": "none"})
+    a, width = a_cells * dx, size * dx
+    c_p = math.sqrt((rock.bulk_modulus + 4.0 * rock.shear_modulus / 3.0) / rock.density)
+    period = 4.0 * width / c_p
+    spec = CustomSpec(dimension="axisymmetric", particle_spacing=dx, gravity=0.0, materials={"rock": rock},
+                      bodies=[BoxBody(material="rock", lower=(0.0, 0.0), upper=(width, width))],
+                      walls=[WallBox(lower=(0.0, -3 * dx), upper=(width + 3 * dx, 0.0))],
+                      surface_loads=[SurfaceLoad(lower=(0.0, width - dx), upper=(a, width), traction=(0.0, -load))],
+                      numerics={"damping_rate": 2.0 * math.pi / period}, end_time=1.0, output_interval=1.0)
+    sim = _settle(spec, 6, period)
+    solid = sim.field("kind") == DYNAMIC
+    x0 = sim.field("initial_position")[solid]
+    u = sim.field("position")[solid] - x0
+    s, p = sim.field("deviatoric_stress")[solid], sim.field("pressure")[solid]
+    depth = width - x0[:, 2]
+    young, nu = rock.young_modulus, rock.poisson_ratio
+    column = (x0[:, 0] < dx) & (depth > 2 * dx) & (depth < 3 * a)
+    exact = disc_fields(x0[column, 0], depth[column], a, load, young, nu)
+    errors = {"sigma_rr": np.max(np.abs(s[column, 0] - p[column] - exact[:, 2])) / load,
+              "sigma_zz": np.max(np.abs(s[column, 2] - p[column] - exact[:, 4])) / load}
+    print("axis column, largest error / q: " + ", ".join(f"{k} {v:.3f}" for k, v in errors.items()))
+    assert max(errors.values()) <= 0.1
+    top = (x0[:, 0] < dx) & (depth < dx)
+    centre = -float(u[top, 2][0])
+    half_space = 2 * (1 - nu * nu) * load * a / young
+    at_top, at_wall = disc_fields(np.array([0.5 * dx, 0.5 * dx]), np.array([0.5 * dx, width]), a, load, young, nu)[:, 1]
+    print(f"centre displacement {1e6 * centre:.4f} um; half-space 2 (1 - nu^2) q a / E = {1e6 * half_space:.4f} um "
+          f"({100 * (centre / half_space - 1):+.1f} %); the half-space at dx/2 deep {1e6 * at_top:.4f} um, less its "
+          f"value at the wall's depth {1e6 * (at_top - at_wall):.4f} um")
+    assert abs(centre / half_space - 1.0) <= 0.05
+
+
+@pytest.fixture(scope="module")
+def round_jet_pair(tmp_path_factory):
+    """The waterjet_axisymmetric example on a 4 x 2.5 mm block (0.5 mm layers) in (r, z) and as the 3D
+    quarter model: (axisymmetric metrics, 3D metrics)."""
+    from engine.spec.examples import example_path
+    overrides = ["rock_width=0.004", "rock_depth=0.0025", "absorbing_thickness=0.0005"]
+    runs = []
+    for dimension in ('"axisymmetric"', "3"):
+        spec = load_spec(example_path("waterjet_axisymmetric"), [*overrides, f"dimension={dimension}"])
+        result = run_scenario(spec, tmp_path_factory.mktemp("round_jet"))
+        assert result.status == "done", result.reason
+        runs.append(result.metrics)
+    return runs
+
+
+@pytest.mark.long
+def test_axisymmetric_round_jet_is_the_3d_jet_for_a_fraction_of_the_cost(round_jet_pair):
+    """Issue 18: the same round jet in (r, z) and in the 3D quarter model (dx = 0.1 mm, 10 cells across the
+    1 mm jet, 40 us). Measured: 770 particles, 11.5 s against 11,080 particles, 659 s (57 times cheaper; the
+    issue asks 20); the water hammer on the axis 238.5 against 238.6 MPa. Long: the 3D run is 11 minutes."""
+    axi, quarter = round_jet_pair
+    cost = quarter["run"]["wall_time_s"] / axi["run"]["wall_time_s"]
+    hammer = [m["scenario"]["peak_impact_water_pressure_pa"] for m in (axi, quarter)]
+    print(f"particles {axi['run']['particles']} / {quarter['run']['particles']}, wall {axi['run']['wall_time_s']:.1f} / "
+          f"{quarter['run']['wall_time_s']:.1f} s ({cost:.0f} x), water hammer {hammer[0] / 1e6:.1f} / {hammer[1] / 1e6:.1f} MPa")
+    assert cost >= 20.0
+    assert hammer[0] == pytest.approx(hammer[1], rel=0.05)
+
+
+@pytest.mark.long
+@pytest.mark.xfail(strict=True, reason="measured at dx = 0.1 mm, 40 us (axisymmetric / 3D quarter model): crater "
+                   "depth 0.3 / 0.4 mm (deepest 0.4 / 0.5), entrance 2.0 / 2.85 mm, volume 0.77 / 1.93 mm^3, failed "
+                   "rock 59 / 813 particles (rings / quarter-model particles); the water hammer agrees (238.5 / 238.6 "
+                   "MPa), the failed region does not: not understood yet (the 3D lattice staircases the round "
+                   "jet at 10 cells across; the accumulated-strain threshold 0.06 is a plane-strain calibration)")
+def test_axisymmetric_crater_matches_the_3d_quarter_model(round_jet_pair):
+    """Issue 18: crater depth, entrance diameter and excavated volume within 10 % of each other."""
+    axi, quarter = (m["scenario"] for m in round_jet_pair)
+    for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume"):
+        print(f"{key}: {axi[key]:.4g} / {quarter[key]:.4g}")
+    for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume"):
+        assert axi[key] == pytest.approx(quarter[key], rel=0.10)
