@@ -46,6 +46,7 @@ import numpy as np
 from engine.io.files import write_csv
 from engine.io.wave_plots import plot_waves
 from engine.particles.fields import DYNAMIC
+from engine.sph.axisymmetric import ring_volumes
 
 SIGNAL = "rock_von_mises"
 WAVEFORM = "velocity_z"  # the waveform rule correlates the rate of this quantity (vertical acceleration)
@@ -189,6 +190,12 @@ def influence(sim, spec) -> dict:
     rock = (sim.field("material_id") == sim.state.materials.id_of("rock")) & (sim.field("kind") == DYNAMIC)
     hit = sim.field("peak_von_mises_stress")[rock] >= level
     top = sim.field("initial_position")[rock][:, 2] > -dx
+    if spec.axisymmetric:  # rings: the top layer's annuli 2 pi r dx, the cells' rings 2 pi r dx^2
+        pos0 = sim.field("initial_position")[rock]
+        return {"influence_level_pa": level,
+                "influence_area_m2": float(ring_volumes(pos0[hit & top], dx).sum() / dx),
+                "influence_volume_m3": float(ring_volumes(pos0[hit], dx).sum()),
+                "influence_units": "axisymmetric: m^2 and m^3 of the revolved body"}
     mirror = 4.0 if dim == 3 else 2.0
     return {"influence_level_pa": level, "influence_area_m2": float(mirror * (hit & top).sum() * dx ** (dim - 1)),
             "influence_volume_m3": float(mirror * hit.sum() * dx ** dim),
