@@ -18,7 +18,7 @@ from engine.materials.table import IS_SOLID, RHO0, SOUND, MaterialTable
 from engine.particles.fields import DYNAMIC, MASS, PLANAR_MASS, ROW, WALL
 from engine.particles.particle_set import allocate, set_field
 from engine.spec.models import ScenarioBase
-from engine.sph.axisymmetric import AXIS_FLOOR_CELLS, ring_factors
+from engine.sph.axisymmetric import AXIS_FLOOR_CELLS, ring_factors, ring_volumes
 from engine.sph.kernels import KERNELS, SUPPORT, kernel_value, normalisation
 from engine.sph.neighbours import CellGrid, make_grid
 from engine.sph.params import SolverParams
@@ -67,7 +67,8 @@ def solver_params(spec: ScenarioBase, domain_lower, domain_upper, repulsion=(0.0
     skin = num.neighbour_skin * SUPPORT * h
     return SolverParams(dimension=dim, axisymmetric=spec.axisymmetric,
                         mass_row=PLANAR_MASS if spec.axisymmetric else MASS,
-                        axis_floor=AXIS_FLOOR_CELLS * dx if spec.axisymmetric else 0.0, kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, skin=skin,
+                        axis_floor=AXIS_FLOOR_CELLS * dx if spec.axisymmetric else 0.0,
+                        kernel=kind, h=h, sigma=sigma, support=SUPPORT * h, skin=skin,
                         search_radius=SUPPORT * h + skin, spacing=dx,
                         particle_volume=dx ** dim, w_spacing=float(kernel_value(dx / h, kind, sigma)),
                         gravity=spec.gravity, xsph_epsilon=num.xsph_epsilon,
@@ -98,8 +99,9 @@ def default_domain(points: np.ndarray, support: float, dimension: int) -> tuple[
 def _ring_facts(real: np.ndarray, ints: np.ndarray, n: int, dx: float) -> dict:
     """The rings an axisymmetric model's dynamic particles stand for (engine.sph.axisymmetric)."""
     dynamic = ints[ROW["kind"], :n] == DYNAMIC
-    volumes = ring_factors(real[ROW["position"]:ROW["position"] + 3, :n].T[dynamic], dx) * dx * dx
+    volumes = ring_volumes(real[ROW["position"]:ROW["position"] + 3, :n].T[dynamic], dx)
     masses = real[MASS, :n][dynamic]
+
     def span(values: np.ndarray) -> dict:
         return {"min": float(values.min()), "max": float(values.max())} if len(values) else {}
 

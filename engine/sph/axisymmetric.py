@@ -16,7 +16,8 @@ by SPH, geometric terms by hand):
                  at the axis too (the form with a hoop pressure force p / (rho r) leaves the lattice's
                  error of that force, ~p / (rho r) x 1e-3, unbalanced: 10^6 m/s^2 under a water hammer)
   stress rate    L_tt = v_r / r: the hoop strain rate in the Jaumann rate (theta is the plane model's y)
-Continuity and the pressure work take the pair sums' own cylindrical form, d rho_i/dt = sum_j mu_j
+Continuity and the pressure work take the pair sums' own cylindrical form (shown for the eq. 11 pair; the
+water-rock pair's volume form alike), d rho_i/dt = sum_j mu_j
 (v_i - (r_j / r_i) v_j) . grad W_ij (-> -rho (div v + v_r / r)), with v_j,z - v_i,z for v_j,z in the ring part
 so that a uniform motion along z (a jet) compresses nothing: without the latter it is the adjoint of that
 momentum under the rings' masses, whose pressure work is exactly the change of internal energy. The form with
@@ -25,8 +26,8 @@ test_axisymmetric.py's cylinder at dx = 5 mm); the exact adjoint let a jet's fro
 compress or stretch the rings beside it by (x_ij / r_i) v_z . grad W, a factor of -4 at r = dx / 2, until a
 density went negative (waterjet_axisymmetric, 29 us).
 The axis r = 0 is a mirror (the symmetry plane x = 0: ghosts with v_r and s_rz negated, and r_j = -r, so
-r v_r and r v_z are smooth across it; a particle that drifts across it is reflected, `reflect_at_axis`); r is floored at AXIS_FLOOR_CELLS dx, where v_r, s_rr - s_tt and
-s_rz vanish by symmetry. The momentum's pair forces m_i mu_j and m_j mu_i differ off equal radii, so
+r v_r and r v_z are smooth across it; a particle that drifts across it is reflected, `reflect_at_axis`);
+r is floored at AXIS_FLOOR_CELLS dx, where v_r, s_rr - s_tt and s_rz vanish by symmetry. The momentum's pair forces m_i mu_j and m_j mu_i differ off equal radii, so
 momentum along z is conserved to the sums' accuracy, not to round-off as in the plane and 3D models.
 """
 from __future__ import annotations
@@ -89,4 +90,3 @@ def ring_terms(real, i, radius):
 def ring_volumes(points: np.ndarray, dx: float) -> np.ndarray:
     """Volume [m^3] of the rings swept by lattice cells dx^2 at the given (r, z) sites."""
     return ring_factors(points, dx) * dx * dx
-
