@@ -21,6 +21,7 @@ from engine.particles.fields import FIELDS
 from engine.scenarios import estimate_particle_count
 from engine.spec.materials import SolidMaterial, WaterBase
 from engine.spec.models import PHYSICAL_WATER_SOUND_SPEED, BoxBody, CustomSpec, ScenarioBase, WaterjetSpec
+from engine.spec.overtopping_scour import OvertoppingScourSpec
 from engine.spec.particle_jet import ParticleJetSpec
 from engine.spec.pulsed_jet import PulsedJetSpec
 from jobs.models import JobState
@@ -77,6 +78,8 @@ def probe_count(spec: ScenarioBase) -> int:
     test points (engine.scenarios.pulsed_jet)."""
     if isinstance(spec, PulsedJetSpec):
         return len(spec.probes) + 1 + 3 * spec.waves.points_per_line + len(spec.waves.test_points)
+    if isinstance(spec, OvertoppingScourSpec):
+        return len(spec.probes) + len(spec.gauges)
     return len(spec.probes) + (1 if isinstance(spec, WaterjetSpec) else 0)
 
 
@@ -91,6 +94,10 @@ def signal_speeds(spec: ScenarioBase) -> tuple[float, float]:
     if isinstance(spec, ParticleJetSpec):
         solids = (spec.rock_material(), spec.shot_material())
         return max(PHYSICAL_WATER_SOUND_SPEED, *(_p_wave_speed(m) for m in solids)), spec.jet_velocity
+    if isinstance(spec, OvertoppingScourSpec):
+        soil = spec.soil_material()
+        p_wave = math.sqrt((soil.effective_bulk_modulus + 4.0 * soil.shear_modulus / 3.0) / soil.density)
+        return max(spec.water_sound_speed, p_wave), spec.nappe()["impact_speed_m_s"]
     v = _custom_reference_speed(spec)
     speeds = [(m.sound_speed or 10.0 * v) if isinstance(m, WaterBase) else _p_wave_speed(m)
               for m in spec.materials.values()]

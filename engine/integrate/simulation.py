@@ -2,8 +2,8 @@
 from __future__ import annotations
 
 import time as wallclock
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -87,16 +87,28 @@ class Simulation:
         while self.time < t_stop * (1.0 - 1e-12) and (last_step is None or self.steps < last_step):
             if should_stop is not None and should_stop():
                 return False
+            leg_stop = self._end_relaxation(t_stop)
             started, steps_before = wallclock.perf_counter(), self.steps
             chunk = self._steps_per_chunk if last_step is None else min(self._steps_per_chunk,
                                                                         last_step - self.steps)
-            loop.advance(*self._args(), t_stop, chunk, self.sample_interval, self.clock,
+            loop.advance(*self._args(), leg_stop, chunk, self.sample_interval, self.clock,
                          self.counters, self.diag, False)
             self._tune_chunk(wallclock.perf_counter() - started, self.steps - steps_before)
             errors.raise_flags(self.state.buffers.flags)
             if on_chunk is not None:
                 on_chunk()
         return True
+
+    def _end_relaxation(self, t_stop: float) -> float:
+        """Where a scenario relaxes only at first (InitialState.relaxation_until), switch the damping off once
+        that time is reached; returns the time this leg may run to (t_stop, or the relaxation's end)."""
+        until = self.state.relaxation_until
+        if until is None or self.state.params.damping_rate == 0.0:
+            return t_stop
+        if self.time >= until * (1.0 - 1e-12):
+            self.state.params = self.state.params._replace(damping_rate=0.0)
+            return t_stop
+        return min(t_stop, until)
 
     def _tune_chunk(self, elapsed: float, steps: int) -> None:
         if steps > 0 and elapsed > 0:

@@ -24,6 +24,9 @@ SCENARIOS: dict[str, dict[str, str]] = {
     "particle_jet": {"build": "engine.scenarios.particle_jet:build_particle_jet",
                      "estimate": "engine.scenarios.estimate:estimate_particle_jet",
                      "metrics": "engine.analysis.particle_jet:particle_jet_metrics"},
+    "overtopping_scour": {"build": "engine.scenarios.overtopping_scour:build_overtopping_scour",
+                          "estimate": "engine.scenarios.estimate:estimate_overtopping_scour",
+                          "metrics": "engine.analysis.scour:overtopping_scour_metrics"},
 }
 
 

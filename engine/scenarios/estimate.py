@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from engine.spec.models import BoxBody, CustomSpec, Tank, WaterjetSpec
+from engine.spec.overtopping_scour import OvertoppingScourSpec
 from engine.spec.particle_jet import ParticleJetSpec
 from engine.spec.pulsed_jet import PulsedJetSpec
 
@@ -72,3 +73,14 @@ def estimate_particle_jet(spec: ParticleJetSpec) -> int:
     across = math.ceil(0.5 * spec.nozzle_diameter / dx) + 1
     column = (math.ceil(spec.column_length / dx) + 1) * across * (across if dim == 3 else 1)
     return int(cols * rows * (cols if dim == 3 else 1) + column)
+
+
+def estimate_overtopping_scour(spec: OvertoppingScourSpec) -> int:
+    """Upper bound of the particles of an overtopping-scour run: two per lattice cell (soil and pore water) of
+    the box from the sea wall to the weir up to the crown, its walls, and the released nappe."""
+    dx = spec.particle_spacing
+    half_base = 0.5 * spec.mound_crest_width + spec.mound_slope * (spec.mound_height + spec.cover_thickness)
+    width = 2.0 * half_base + spec.sea_length + spec.harbour_length + 6.0 * dx
+    cells = math.ceil(width / dx) * math.ceil((spec.crown_level + 3.0 * dx) / dx)
+    nappe = (spec.end_time - spec.overtopping_start) * spec.discharge / dx ** 2
+    return int(2 * cells + nappe + 64)

@@ -56,6 +56,7 @@ class InitialState:
     geometry: Geometry
     probe_names: list[str]
     resolved: dict = field(default_factory=dict)  # derived numbers reported in metrics.json
+    relaxation_until: float | None = None  # [s] params.damping_rate acts before this time only; None: throughout
 
 
 def drag_rate(table: np.ndarray) -> float:

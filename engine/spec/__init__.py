@@ -12,10 +12,11 @@ from pydantic import TypeAdapter, ValidationError
 
 from engine.spec.base import _tagged
 from engine.spec.models import SCENARIO_MODELS, CustomSpec, ScenarioBase
+from engine.spec.overtopping_scour import OvertoppingScourSpec  # registers overtopping_scour in SCENARIO_MODELS
 from engine.spec.particle_jet import ParticleJetSpec  # registers the particle_jet scenario in SCENARIO_MODELS
 from engine.spec.pulsed_jet import PulsedJetSpec  # registers the pulsed_jet scenario in SCENARIO_MODELS
 
-__all__ = ["ScenarioBase", "CustomSpec", "PulsedJetSpec", "ParticleJetSpec", "SCENARIO_MODELS", "parse_spec", "load_spec", "apply_overrides",
+__all__ = ["ScenarioBase", "CustomSpec", "PulsedJetSpec", "ParticleJetSpec", "OvertoppingScourSpec", "SCENARIO_MODELS", "parse_spec", "load_spec", "apply_overrides",
            "scenario_schemas", "json_schema", "ValidationError", "format_validation_error",
            "describe_validation_error"]
 

@@ -33,7 +33,10 @@ COARSEN = {  # example -> factor on its particle_spacing [-]
     "pulsed_jet_2d": 2.0,  # 0.2 mm: 5 particles across the slug
     "pulsed_jet_3d": 2.0,  # 0.25 mm: 4 across the slug, the coarsest its spec accepts (the physics is a long test)
     "particle_jet_2d": 1.6,  # 0.16 mm: 6.25 across the 1 mm shot (the spec's minimum is 6)
+    "overtopping_scour_2d": 2.0,  # 1 cm, its 3.7 s: about 10 minutes, so a `long` case (LONG below)
+    "overtopping_scour_coarse_2d": 1.0,  # already coarse: 1 cm, 0.6 s
 }
+LONG = {"overtopping_scour_2d"}  # examples whose coarsened run alone would take minutes of CI: `-m long`
 SPECIAL = {"dam_break_3d": dam_break_3d_overrides(n=8, width=3),  # 2.5x the example's dx, walls moved
            # already at the coarsest spacing the spec accepts: a 4 x 4 x 2 mm block instead of 20 x 20 x 6 mm
            "waterjet_paper_3d": ["rock_width=0.004", "rock_depth=0.002", "absorbing_thickness=0.0005"],
@@ -55,7 +58,8 @@ def test_every_example_has_a_coarsening():
     assert sorted({*COARSEN, *SPECIAL}) == list_examples()
 
 
-@pytest.mark.parametrize("name", list_examples())
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.long) if n in LONG else n
+                                  for n in list_examples()])
 def test_example_runs_to_its_end_time(name: str, tmp_path):
     spec = coarse_spec(name)
     assert spec.end_time == load_spec(example_path(name)).end_time

@@ -1,10 +1,15 @@
 """Property-based fuzz of the published OpenAPI (schemathesis, bounded): no request makes the service fail
-(no 5xx) and every answer conforms to the documented statuses, media types and schemas."""
+(no 5xx) and every answer conforms to the documented statuses, media types and schemas.
+
+The coverage phase (boundary and invalid values of every schema keyword) runs on every operation but
+POST /v1/jobs: that body is the scenario spec of POST /v1/estimate, whose coverage phase walks the same
+schema (about 6000 requests, 40 s on 2 cores; the two took 100 s of CI)."""
 from __future__ import annotations
 
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
+from schemathesis.config import SchemathesisConfig
 
 from service.config import Settings
 from tests.service.conftest import live_app
@@ -21,7 +26,9 @@ def fuzzed(tmp_path_factory: pytest.TempPathFactory):
 
 @pytest.fixture
 def api_schema(fuzzed):
-    return schemathesis.openapi.from_url(f"{fuzzed.base_url}/openapi.json")
+    config = SchemathesisConfig.from_dict({"operations": [
+        {"include-name": "POST /v1/jobs", "phases": {"coverage": {"enabled": False}}}]})
+    return schemathesis.openapi.from_url(f"{fuzzed.base_url}/openapi.json", config=config)
 
 
 schema = schemathesis.pytest.from_fixture("api_schema")
