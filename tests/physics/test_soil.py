@@ -15,6 +15,9 @@ engine.sph.pairs.two_phase) against closed forms and published scaling, in the s
 - Dry granular column collapse (Lube, Huppert, Sparks & Freundt 2005, Phys. Rev. E 72, 041301, two-dimensional
   columns): the run-out (L_inf - L_0) / L_0 = 1.2 a for a <~ 2.3 and 1.9 a^(2/3) above, a = H_0 / L_0, for every
   granular material they tried; within 15 % at a = 0.5 and 2 (issue 16).
+- Fluidisation by upward seepage (Terzaghi 1943, the quick condition): a saturated sand layer lifts once the
+  hydraulic gradient across it reaches i_c = gamma' / gamma_w = (rho_d - (1 - n) rho_w) / rho_w: it holds at a
+  measured gradient at least 0.9 i_c and lifts at one at most 1.1 i_c (issue 16).
 """
 from __future__ import annotations
 
@@ -25,7 +28,7 @@ from engine.integrate.simulation import Simulation
 from engine.particles.fields import DYNAMIC
 from engine.scenarios import build
 from engine.spec.materials import GAMMA_WATER, DruckerPragerSoil, FluidMaterial
-from engine.spec.models import BoxBody, CustomSpec, PeriodicAxis, SurfaceLoad, SymmetryPlane, WallBox
+from engine.spec.models import BoxBody, CustomSpec, Domain, PeriodicAxis, SurfaceLoad, SymmetryPlane, WallBox
 
 pytestmark = pytest.mark.slow  # physics validation: seconds to a minute each (still run in CI)
 
@@ -158,3 +161,62 @@ def test_dry_column_collapse_runout(aspect):
     print(f"a = {aspect}: run-out {runout:.3f} vs Lube et al. 2005 {expected:.3f} ({100 * (runout / expected - 1):+.1f} %)")
     assert np.max(np.abs(sim.field("velocity")[solid])) < 0.01
     assert runout == pytest.approx(expected, rel=0.15)
+
+
+def _upward_seepage(head_ratio: float, end_time: float) -> tuple[float, float, float]:
+    """A U-tube, dx = 5 mm: a reservoir (x < -15 mm) whose level stands head_ratio i_c H above a weir feeds,
+    under a partition, a held filter layer (2 cm, k = 5 cm/s) and over it the free sand layer (H = 10 cm, 8
+    columns, k = 1 mm/s, K = 1 MPa: a soft skeleton for a long time step; the stiffness does not enter i_c),
+    whose water leaves over the weir 2 cm above it (outflow). Free-slip side walls, so no wall friction holds
+    the layer. Damping 30 /s stills the tube's sloshing (+-10 % of i without it); on the pore water moving at
+    q / n = 2 mm/s it takes n rho_w zeta v_w = 30 N/m^3 off the uplift, 0.3 % of gamma'. Returns the
+    gradient across the layer measured from its pore pressure (second row to second-last; mean over 0.15 to
+    0.3 s, before any lift) over i_c, and the layer's mean uplift [m] and upward speed [m/s] at end_time."""
+    dx, width, height, part, res = 0.005, 0.04, 0.10, -0.015, -0.10
+    z_filter, z_sand = 0.02, 0.04
+    z_top, z_weir = z_sand + height, z_sand + height + 0.02
+    sand = DruckerPragerSoil(permeability=1.0e-3, bulk_modulus=1.0e6, poisson_ratio=0.3)
+    grid = DruckerPragerSoil(permeability=5.0e-2, bulk_modulus=1.0e6, poisson_ratio=0.3)
+    i_c = (sand.density - (1 - sand.porosity) * RHO_W) / RHO_W
+    z_res = z_weir + head_ratio * i_c * height
+    top, w = z_res + 0.02, 3 * dx
+    spec = CustomSpec(
+        dimension=2, particle_spacing=dx, end_time=end_time, output_interval=end_time, gravity=9.81,
+        materials={"water": FluidMaterial(sound_speed=20.0), "sand": sand, "filter": grid},
+        bodies=[BoxBody(material="filter", lower=(0, z_filter), upper=(width, z_sand), held=True),
+                BoxBody(material="sand", lower=(0, z_sand), upper=(width, z_top)),
+                BoxBody(material="water", lower=(0, 0), upper=(width, z_weir)),
+                BoxBody(material="water", lower=(part, 0), upper=(0, z_filter)),
+                BoxBody(material="water", lower=(res, 0), upper=(part, z_res))],
+        walls=[WallBox(lower=(res - w, -w), upper=(width + w, 0)), WallBox(lower=(res - w, 0), upper=(res, top)),
+               WallBox(lower=(part, z_filter), upper=(0, top), condition="free_slip"),
+               WallBox(lower=(width, 0), upper=(width + w, z_weir), condition="free_slip")],
+        domain=Domain(lower=(res - 2 * w, -2 * w), upper=(width + 2 * w, top + 0.05)), outflow=True,
+        numerics={"damping_rate": 30.0})
+    sim = _sim(spec)
+    gradients = []
+    for t in np.arange(0.15, 0.3 + 1e-9, 0.01):
+        sim.advance_to(t)
+        layer = _of(sim, "sand")
+        z0, z = sim.field("initial_position")[layer, 2], sim.field("position")[layer, 2]
+        rows = np.unique(z0)
+        low, high = z0 == rows[1], z0 == rows[-2]
+        head = sim.field("pore_pressure")[layer] / GAMMA_WATER + z
+        gradients.append((head[low].mean() - head[high].mean()) / (z[high].mean() - z[low].mean()) / i_c)
+    sim.advance_to(end_time)
+    layer = _of(sim, "sand")
+    uplift = float(np.mean(sim.field("position")[layer, 2] - sim.field("initial_position")[layer, 2]))
+    return float(np.mean(gradients)), uplift, float(np.mean(sim.field("velocity")[layer, 2]))
+
+
+def test_upward_seepage_fluidises_at_the_critical_gradient():
+    """Measured (2026-12-23): i / i_c 0.91 holds (uplift 0.07 mm), 1.02 lifts (4.0 mm at 0.5 s); the layer held
+    at 1.00 too. The set head is 8 % above the measured one: the filter, the gap and the layer's faces take it."""
+    holding, uplift, speed = _upward_seepage(1.0, 0.3)
+    print(f"i / i_c = {holding:.3f}: uplift {1e3 * uplift:.3f} mm, speed {1e3 * speed:.3f} mm/s")
+    assert holding >= 0.9
+    assert abs(uplift) < 5e-4 and abs(speed) < 1e-3
+    lifting, uplift, speed = _upward_seepage(1.2, 0.5)
+    print(f"i / i_c = {lifting:.3f}: uplift {1e3 * uplift:.3f} mm, speed {1e3 * speed:.3f} mm/s")
+    assert lifting <= 1.1
+    assert uplift > 2e-3 and speed > 5e-3

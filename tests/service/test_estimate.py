@@ -21,7 +21,7 @@ def test_probe_columns_are_the_engines():
     assert PROBE_COLUMNS == N_PROBE_QUANTITIES
 
 
-@pytest.mark.parametrize("name", ["waterjet_2d", "pulsed_jet_2d", "particle_jet_2d"])
+@pytest.mark.parametrize("name", ["waterjet_2d", "pulsed_jet_2d", "particle_jet_2d", "overtopping_scour_coarse_2d"])
 def test_probe_count_is_the_builders(name):
     from engine.scenarios import build
     spec = parse_spec(read_spec_file(example_path(name)))
