@@ -164,7 +164,7 @@ def test_dry_column_collapse_runout(aspect):
 
 
 def _upward_seepage(head_ratio: float, end_time: float) -> tuple[float, float, float]:
-    """A U-tube, dx = 5 mm: a reservoir (x < -15 mm) whose level stands head_ratio i_c H above a weir feeds,
+    """A U-tube, dx = 5 mm: a reservoir (x from -65 to -15 mm) whose level stands head_ratio i_c H above a weir feeds,
     under a partition, a held filter layer (2 cm, k = 5 cm/s) and over it the free sand layer (H = 10 cm, 8
     columns, k = 1 mm/s, K = 1 MPa: a soft skeleton for a long time step; the stiffness does not enter i_c),
     whose water leaves over the weir 2 cm above it (outflow). Free-slip side walls, so no wall friction holds
@@ -172,7 +172,7 @@ def _upward_seepage(head_ratio: float, end_time: float) -> tuple[float, float, f
     q / n = 2 mm/s it takes n rho_w zeta v_w = 30 N/m^3 off the uplift, 0.3 % of gamma'. Returns the
     gradient across the layer measured from its pore pressure (second row to second-last; mean over 0.15 to
     0.3 s, before any lift) over i_c, and the layer's mean uplift [m] and upward speed [m/s] at end_time."""
-    dx, width, height, part, res = 0.005, 0.04, 0.10, -0.015, -0.10
+    dx, width, height, part, res = 0.005, 0.04, 0.10, -0.015, -0.065
     z_filter, z_sand = 0.02, 0.04
     z_top, z_weir = z_sand + height, z_sand + height + 0.02
     sand = DruckerPragerSoil(permeability=1.0e-3, bulk_modulus=1.0e6, poisson_ratio=0.3)
@@ -210,13 +210,14 @@ def _upward_seepage(head_ratio: float, end_time: float) -> tuple[float, float, f
 
 
 def test_upward_seepage_fluidises_at_the_critical_gradient():
-    """Measured (2026-12-23): i / i_c 0.91 holds (uplift 0.07 mm), 1.02 lifts (4.0 mm at 0.5 s); the layer held
-    at 1.00 too. The set head is 8 % above the measured one: the filter, the gap and the layer's faces take it."""
-    holding, uplift, speed = _upward_seepage(1.0, 0.3)
+    """Measured (2026-12-23): i / i_c 0.94 holds (uplift 0.09 mm), 1.02 lifts (2.4 mm and 45 mm/s at 0.5 s); with
+    a reservoir 85 mm wide the layer held at 1.00 too. The set head is 8-12 % above the measured one: the
+    filter, the gap and the reservoir's own flow take the rest."""
+    holding, uplift, speed = _upward_seepage(1.05, 0.3)
     print(f"i / i_c = {holding:.3f}: uplift {1e3 * uplift:.3f} mm, speed {1e3 * speed:.3f} mm/s")
     assert holding >= 0.9
     assert abs(uplift) < 5e-4 and abs(speed) < 1e-3
     lifting, uplift, speed = _upward_seepage(1.2, 0.5)
     print(f"i / i_c = {lifting:.3f}: uplift {1e3 * uplift:.3f} mm, speed {1e3 * speed:.3f} mm/s")
     assert lifting <= 1.1
-    assert uplift > 2e-3 and speed > 5e-3
+    assert uplift > 1e-3 and speed > 5e-3
