@@ -80,12 +80,14 @@ def kick_drift_pointwise(real, ints, n, dt):
     for i in prange(n):
         if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
             continue
-        moves = ints[HELD, i] == 0  # a held (clamped) particle keeps its position and velocity
+        moves = ints[HELD, i] == 0  # a held particle keeps its velocity: a clamp at rest, a driven punch moving
         for a in range(3):
             real[ACC_PREV + a, i] = real[ACC + a, i]
             if moves:
                 real[POS + a, i] += dt * (real[VEL + a, i] + 0.5 * dt * real[ACC + a, i] + real[XSPH + a, i])
                 real[VEL + a, i] += dt * real[ACC + a, i]
+            else:
+                real[POS + a, i] += dt * real[VEL + a, i]
         real[DRHO_PREV, i] = real[DRHO, i]
         real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
         for a in range(3):  # H at the new step: dH/dt = (I - H) L (engine.sph.hourglass)

@@ -94,7 +94,7 @@ FIELDS: tuple[FieldDef, ...] = (
     FieldDef("failed", 1, np.int32, "-", True),
     FieldDef("phase", 1, np.int32, "-", True),  # 0, or PORE_WATER for the rock's pore water
     FieldDef("wall_condition", 1, np.int32, "-", False),  # NO_SLIP or FREE_SLIP (wall particles)
-    FieldDef("held", 1, np.int32, "-", False),  # 1: a clamped solid particle (stress evolves, never moves)
+    FieldDef("held", 1, np.int32, "-", False),  # 1: a clamped or driven solid particle (stress evolves, velocity fixed)
     FieldDef("ghost_plane", 1, np.int32, "-", False, False),  # symmetry plane of a ghost
     # contact body: solids of different bodies meet in a frictionless, tensionless contact
     # (engine.sph.pairs.solid_contact), e.g. each steel shot of a particle jet; 0 for one continuum

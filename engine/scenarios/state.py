@@ -37,7 +37,7 @@ class ParticleBlock:
     wall_condition: int = 0
     mass: np.ndarray | float | None = None  # [kg] (per unit thickness in 2D); None: density x dx^dim
     phase: int = 0  # phase label (fields.PORE_WATER for pore water)
-    held: bool = False  # clamped: the particles never move (BoxBody.held)
+    held: bool = False  # clamped or driven: the particles keep their initial velocity (BoxBody.held)
     applied_acceleration: np.ndarray | None = None  # (n, 3) [m/s^2]: surface tractions as t dx^(dim-1) / m
     body: np.ndarray | int = 0  # contact body id(s) (n,) or one for all: solids of different bodies touch in
     # frictionless contact (engine.sph.pairs.solid_contact); 0, the default, is one continuum

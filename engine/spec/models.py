@@ -28,8 +28,10 @@ class BoxBody(Frozen):
     lower: Vector = Field(description="Lower corner [m] (2 components in 2D: x, z; 3 in 3D).")
     upper: Vector = Field(description="Upper corner [m].")
     velocity: Vector | None = Field(None, description="Initial velocity [m/s]; None is at rest.")
-    held: bool = Field(False, description="True: a clamp. Its particles keep their position and initial "
-                       "velocity but take part in every sum (a solid clamp carries stress and bending moment).")
+    held: bool = Field(False, description="True: a clamp, or with a velocity a driven punch. Its particles keep "
+                       "their initial velocity (and move with it) but take part in every sum (a solid clamp "
+                       "carries stress and bending moment); the acceleration field of its particles is the "
+                       "force the rest of the model puts on it, per unit mass.")
     contact_body: int = Field(0, ge=0, description="Contact body id [-]: solids of different ids meet in a "
                               "frictionless contact that pushes and never pulls (engine.sph.pairs.solid_contact); "
                               "bodies of the same id (default 0) are one continuum.", json_schema_extra=ADVANCED)
