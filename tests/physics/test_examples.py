@@ -33,7 +33,7 @@ COARSEN = {  # example -> factor on its particle_spacing [-]
     "pulsed_jet_2d": 2.0,  # 0.2 mm: 5 particles across the slug
     "pulsed_jet_3d": 2.0,  # 0.25 mm: 4 across the slug, the coarsest its spec accepts (the physics is a long test)
     "particle_jet_2d": 1.6,  # 0.16 mm: 6.25 across the 1 mm shot (the spec's minimum is 6)
-    "overtopping_scour_2d": 2.0,  # 1 cm, its 3.7 s: about 10 minutes, so a `long` case (LONG below)
+    "overtopping_scour_2d": 2.0,  # 1 cm, its 3.7 s: 268 s on 2 threads, so a `long` case (LONG below)
     "overtopping_scour_coarse_2d": 1.5,  # 1.5 cm, its 0.6 s: 13 s (1 cm: 42 s)
 }
 LONG = {"overtopping_scour_2d"}  # examples whose coarsened run alone would take minutes of CI: `-m long`
