@@ -228,12 +228,12 @@ def test_upward_seepage_fluidises_at_the_critical_gradient():
 @pytest.fixture(scope="module")
 def punch():
     """A rigid strip footing (B = 8 cm, a held block 3 rows thick bonded to the soil: rough) driven at 5 cm/s
-    into a weightless clay (phi = 0, c = 10 kPa, E = 2 MPa, nu = 0.3), 2D half model (mirror x = 0), dx = 5 mm
-    (B / 2 = 8 dx), block 0.2 x 0.12 m on no-slip walls (the Prandtl mechanism reaches x = 1.5 B = 0.12 m and a
+    into a weightless clay (phi = 0, c = 10 kPa, E = 2 MPa, nu = 0.3), 2D half model (mirror x = 0), dx = 2.5 mm
+    (B / 2 = 16 dx), block 0.2 x 0.12 m on no-slip walls (the Prandtl mechanism reaches x = 1.5 B = 0.12 m and a
     depth of 0.7 B). The pressure is the footing's summed acceleration force over B / 2; 5 cm/s keeps the
     soil's momentum and the artificial viscosity (about 0.6 % of (2 + pi) c) out of it. Returns the footing's
-    settlement [m] and q / ((2 + pi) c) at settlements 0.005 B to 0.1 B."""
-    dx, half_b, width, depth, c, speed, end = 0.005, 0.04, 0.2, 0.12, 1.0e4, 0.05, 0.16
+    expected and measured settlements [m] and q / ((2 + pi) c) at settlements 0.005 B to 0.1 B."""
+    dx, half_b, width, depth, c, speed, end = 0.0025, 0.04, 0.2, 0.12, 1.0e4, 0.05, 0.16
     clay = DruckerPragerSoil(density=1500.0, young_modulus=2.0e6, poisson_ratio=0.3, cohesion=c, friction_angle=0.0)
     footing = clay.model_copy(update={"cohesion": 1.0e9})
     w = 3 * dx
@@ -246,28 +246,30 @@ def punch():
                              WallBox(lower=(width, 0), upper=(width + w, depth))],
                       symmetry_planes=[SymmetryPlane(axis="x", position=0.0)])
     sim = _sim(spec)
+    times = np.linspace(end / 20, end, 20)
     settlements, ratios = [], []
-    for t in np.linspace(end / 20, end, 20):
+    for t in times:
         sim.advance_to(t)
         foot = _of(sim, "footing")
         settlements.append(-float(np.mean(sim.field("position")[foot, 2] - sim.field("initial_position")[foot, 2])))
         force = float(np.sum(sim.field("mass")[foot] * sim.field("acceleration")[foot, 2]))
         ratios.append(force / half_b / ((2 + np.pi) * c))
     print("q / (2 + pi) c:", " ".join(f"{r:.3f}" for r in ratios))
-    return speed * np.linspace(end / 20, end, 20), np.array(settlements), np.array(ratios)
+    return speed * times, np.array(settlements), np.array(ratios)
 
 
 def test_driven_footing_moves_at_its_speed_and_the_load_rises(punch):
     expected, settlement, ratio = punch
     assert settlement == pytest.approx(expected, rel=1e-9)
-    assert np.all(np.diff(ratio) > -0.01) and ratio[0] < 0.5 < ratio[-1]
+    assert np.all(np.diff(ratio[:12]) > 0.0) and ratio[0] < 0.5
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "measured (2026-12-23, dx = 5 mm, B / 2 = 8 dx): q / (2 + pi) c = 0.23, 0.75, 0.99, 1.10, 1.11, 1.13 at "
-    "settlements 0.005, 0.025, 0.05, 0.075, 0.09, 0.1 B, still rising (by 0.02 over the last 0.01 B): 13 % high "
-    "at 0.1 B. A kernel support smears the footing's edge: a half-width of B / 2 + dx / 2 would put it at 1.06 (not "
-    "applied: the resolution study at 2.5 mm was not run). No constant is tuned."))
 def test_footing_collapse_pressure_matches_prandtl(punch):
+    """The plateau (the last four samples, settlements 0.085 B to 0.1 B: flat within 0.02) within 10 % of
+    (2 + pi) c. Measured (2026-12-23): 1.086, 1.078, 1.080, 1.082 of it at dx = 2.5 mm (B / 2 = 16 dx). At
+    dx = 5 mm the pressure was 1.13 at 0.1 B and still rising: a kernel support smears the footing's edge, and
+    the excess roughly halves with dx (extrapolated: about +3 %)."""
     _, _, ratio = punch
-    assert ratio[-1] == pytest.approx(1.0, rel=0.10)
+    plateau = ratio[-4:]
+    assert np.ptp(plateau) < 0.02, plateau
+    assert float(np.mean(plateau)) == pytest.approx(1.0, rel=0.10)
