@@ -19,7 +19,7 @@ from pydantic import BaseModel, Field
 
 from engine.particles.fields import FIELDS
 from engine.scenarios import estimate_particle_count
-from engine.spec.materials import SolidMaterial, WaterBase
+from engine.spec.materials import DruckerPragerSoil, SolidMaterial, WaterBase
 from engine.spec.models import PHYSICAL_WATER_SOUND_SPEED, BoxBody, CustomSpec, ScenarioBase, WaterjetSpec
 from engine.spec.overtopping_scour import OvertoppingScourSpec
 from engine.spec.particle_jet import ParticleJetSpec
@@ -55,9 +55,11 @@ class SpecEstimate(BaseModel):
     disk_bytes: int = Field(description="Estimated size of result.h5, checkpoint and time series [bytes].")
 
 
-def _p_wave_speed(material: SolidMaterial) -> float:
-    """sqrt((K + 4 G / 3) / rho) [m/s], the engine's solid sound speed (of an HJC rock's elastic region)."""
-    return math.sqrt((material.bulk_modulus + 4.0 * material.shear_modulus / 3.0) / material.density)
+def _p_wave_speed(material: SolidMaterial | DruckerPragerSoil) -> float:
+    """sqrt((K + 4 G / 3) / rho) [m/s], the engine's solid sound speed (of an HJC rock's elastic region; a soil's
+    K is the one its E gives, when given)."""
+    bulk = material.effective_bulk_modulus if isinstance(material, DruckerPragerSoil) else material.bulk_modulus
+    return math.sqrt((bulk + 4.0 * material.shear_modulus / 3.0) / material.density)
 
 
 def _custom_reference_speed(spec: CustomSpec) -> float:
@@ -95,9 +97,7 @@ def signal_speeds(spec: ScenarioBase) -> tuple[float, float]:
         solids = (spec.rock_material(), spec.shot_material())
         return max(PHYSICAL_WATER_SOUND_SPEED, *(_p_wave_speed(m) for m in solids)), spec.jet_velocity
     if isinstance(spec, OvertoppingScourSpec):
-        soil = spec.soil_material()
-        p_wave = math.sqrt((soil.effective_bulk_modulus + 4.0 * soil.shear_modulus / 3.0) / soil.density)
-        return max(spec.water_sound_speed, p_wave), spec.nappe()["impact_speed_m_s"]
+        return max(spec.water_sound_speed, _p_wave_speed(spec.soil_material())), spec.nappe()["impact_speed_m_s"]
     v = _custom_reference_speed(spec)
     speeds = [(m.sound_speed or 10.0 * v) if isinstance(m, WaterBase) else _p_wave_speed(m)
               for m in spec.materials.values()]

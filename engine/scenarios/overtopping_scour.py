@@ -125,7 +125,7 @@ def build_overtopping_scour(spec: OvertoppingScourSpec) -> InitialState:
         "case": spec.case, "head_difference_m": spec.resolved_head_difference, "harbour_level_m": spec.harbour_level,
         "sea_level_m": spec.sea_level, "crown_level_m": spec.crown_level, "layout_m": lay,
         "widened": spec.widened, "sheet_pile": spec.sheet_pile,
-        "nappe": {k: v for k, v in nappe.items()},
+        "nappe": dict(nappe),
         "soil_particles": len(soil_pts), "water_particles": len(water_pts),
         "pore_water_particles": int(np.count_nonzero(in_soil & wet)), "wall_particles_built": len(walls),
         "soil_hydraulic_conductivity_m_s": soil.hydraulic_conductivity,
