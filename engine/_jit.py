@@ -63,15 +63,29 @@ _configure_cache()
 
 import numba  # noqa: E402  (after NUMBA_CACHE_DIR is set)
 
-# Hot loops: parallel over particles, cached. fastmath is off: kernels check NaN and inf.
-parallel_kernel = numba.njit(parallel=True, cache=True, fastmath=False, nogil=True)
-# The pair loops, which check no NaN or inf (the time-step reduction does): fastmath measured faster.
-pair_kernel = numba.njit(parallel=True, cache=True, fastmath=True, nogil=True)
-# Serial helpers inlined into the hot loops.
-inline = numba.njit(cache=True, inline="always", fastmath=False, nogil=True)
-# Serial drivers (the step loop) that call the parallel kernels.
-serial = numba.njit(cache=True, nogil=True)
-prange = numba.prange
+# numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1) runs CUDA kernels as Python, so the engine's functions they
+# call (engine.integrate.cuda_loop) must be Python too: there every decorator is the identity and the CPU loop
+# runs as plain Python as well (test-sized cases only).
+CUDA_SIMULATOR = os.environ.get("NUMBA_ENABLE_CUDASIM", "0") not in ("", "0")
+
+
+def _python(function):
+    return function
+
+
+if CUDA_SIMULATOR:
+    parallel_kernel = pair_kernel = inline = serial = _python
+    prange = range
+else:
+    # Hot loops: parallel over particles, cached. fastmath is off: kernels check NaN and inf.
+    parallel_kernel = numba.njit(parallel=True, cache=True, fastmath=False, nogil=True)
+    # The pair loops, which check no NaN or inf (the time-step reduction does): fastmath measured faster.
+    pair_kernel = numba.njit(parallel=True, cache=True, fastmath=True, nogil=True)
+    # Serial helpers inlined into the hot loops (and called from the CUDA kernels, engine.integrate.cuda_loop).
+    inline = numba.njit(cache=True, inline="always", fastmath=False, nogil=True)
+    # Serial drivers (the step loop) that call the parallel kernels.
+    serial = numba.njit(cache=True, nogil=True)
+    prange = numba.prange
 
 
 def thread_count() -> int:

@@ -68,14 +68,18 @@ def case_spec(case: str):
     raise ValueError(f"unknown bench case {case!r}; known: {CASES}")
 
 
-def measure(case: str, steps: int | None) -> dict:
-    """Run one case in this process and return its figures."""
+def _on_backend(spec, backend: str):
+    return spec.model_copy(update={"numerics": spec.numerics.model_copy(update={"backend": backend})})
+
+
+def measure(case: str, steps: int | None, backend: str = "cpu") -> dict:
+    """Run one case in this process on `backend` (numerics.backend) and return its figures."""
     from engine._jit import thread_count
     from engine.integrate.simulation import Simulation
     from engine.runner import peak_memory_mb
     from engine.scenarios import build
 
-    sim = Simulation(build(case_spec(case)))
+    sim = Simulation(build(_on_backend(case_spec(case), backend)))
     sim.initialise()
     sim.advance_to(1.0, max_steps=1)  # compiled code loaded, caches warm
     steps0, pairs0, sorts0, t0 = sim.steps, sim.pairs, sim.sorts, sim.time
@@ -87,7 +91,7 @@ def measure(case: str, steps: int | None) -> dict:
     wall = time.perf_counter() - started
     n = sim.state.n
     taken = sim.steps - steps0
-    out = {"case": case, "particles": n, "steps": taken, "threads": thread_count(),
+    out = {"case": case, "backend": backend, "particles": n, "steps": taken, "threads": thread_count(),
            "particle_steps_per_s": n * taken / wall, "pair_interactions_per_s": (sim.pairs - pairs0) / wall,
            "pairs_per_particle": (sim.pairs - pairs0) / max(n * taken, 1), "cell_sorts": sim.sorts - sorts0,
            "peak_rss_mb": peak_memory_mb(),
@@ -156,8 +160,10 @@ def run_profile(cases: list[str] | None, as_json: bool) -> int:
     return 0
 
 
-def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | None, as_json: bool) -> int:
-    """Run every case at every thread count, each in a fresh process; print a table or JSON lines."""
+def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | None, as_json: bool,
+              backend: str = "cpu") -> int:
+    """Run every case at every thread count, each in a fresh process; print a table or JSON lines. On the
+    cuda backend the threads are the host's, which only drives the GPU."""
     cases = cases or list(DEFAULT_CASES)
     threads = threads or [1, 2]
     for case in cases:
@@ -169,7 +175,8 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
     for case in cases:
         for n_threads in threads:
             env = {**os.environ, "NUMBA_NUM_THREADS": str(n_threads)}
-            code = f"import json; from engine.bench import measure; print(json.dumps(measure({case!r}, {steps!r})))"
+            code = (f"import json; from engine.bench import measure; "
+                    f"print(json.dumps(measure({case!r}, {steps!r}, {backend!r})))")
             proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
             if proc.returncode != 0:
                 print(proc.stderr, file=sys.stderr)

@@ -39,6 +39,8 @@ def _parser() -> argparse.ArgumentParser:
                        "block_4m (repeatable; default all but block_4m)")
     bench.add_argument("--steps", type=int, help="steps per case (default: 0.02 s simulated / 20 steps)")
     bench.add_argument("--threads", type=int, action="append", help="thread counts (default 1 and 2)")
+    bench.add_argument("--backend", choices=("cpu", "cuda"), default="cpu",
+                       help="numerics.backend of every case (cuda: an NVIDIA GPU through numba-cuda)")
     bench.add_argument("--profile", action="store_true", help="time each phase of a step instead (this process's "
                        "threads; default case dam_break_3d)")
     for name in FORWARDED:
@@ -131,6 +133,7 @@ def _run(args) -> int:
     if isinstance(loaded, int):
         return loaded
     spec, out_dir = loaded
+    from engine.errors import BackendUnavailable
     from engine.runner import run_scenario
 
     stop = {"requested": False}
@@ -144,6 +147,8 @@ def _run(args) -> int:
         result = run_scenario(spec, out_dir, progress=reporter, should_stop=lambda: stop["requested"],
                               resume=args.resume is not None, render=args.render,
                               animation=args.animation)
+    except BackendUnavailable as err:
+        return _invalid(str(err))
     finally:
         reporter.close()
         signal.signal(signal.SIGINT, previous)
@@ -200,7 +205,8 @@ def main(argv: list[str] | None = None) -> int:
         from engine.bench import run_bench, run_profile
         if args.profile:
             return run_profile(cases=args.case, as_json=args.json)
-        return run_bench(cases=args.case, steps=args.steps, threads=args.threads, as_json=args.json)
+        return run_bench(cases=args.case, steps=args.steps, threads=args.threads, as_json=args.json,
+                         backend=args.backend)
     return EXIT_INVALID
 
 

@@ -29,6 +29,10 @@ class SimulationError(RuntimeError):
         self.detail = detail
 
 
+class BackendUnavailable(ValueError):
+    """numerics.backend asked for what this machine or that backend cannot give (engine.integrate.cuda_loop)."""
+
+
 def new_flags() -> np.ndarray:
     """A zeroed flag array for kernels to write into."""
     return np.zeros(N_FLAGS, dtype=np.int64)

@@ -84,7 +84,7 @@ def _kernel_calls(group: str) -> list:
             (update_pressure_pointwise, (real, ints, n, table, bufs.art_stress, prm.ambient_pressure)),
             (extrapolate_walls_pairwise, (real, ints, n, grid, table, prm, bufs.dynamic_before)),
             (update_material_state_pointwise, (real, ints, n, table, geo.absorbing, 0.0, 0.0)),
-            (loop._sample, (real, ints, n, grid, table, prm, geo, sim.clock, sim.counters, sim.diag))]
+            (loop.sample_diagnostics, (real, ints, n, grid, table, prm, geo, sim.clock, sim.counters, sim.diag))]
 
 
 def precompile(group: str) -> None:

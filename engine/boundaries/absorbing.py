@@ -90,20 +90,25 @@ def damp_absorbing_layers(real, ints, n, table, layers, dt):
     if n_layers == 0:
         return
     for i in prange(n):
-        if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            damp_in_layers(real, ints, i, table, layers, dt)
+
+
+@inline
+def damp_in_layers(real, ints, i, table, layers, dt):
+    """Damp the velocity of dynamic, non-ghost particle i in every layer it is inside."""
+    mat = ints[MAT, i]
+    row = table[mat]
+    c_shear = math.sqrt(row[SHEAR] / row[RHO0])
+    for k in range(layers.axis.size):
+        thickness = layers.thickness[k]
+        axis = layers.axis[k]
+        depth = layers.inward[k] * (real[POS + axis, i] - layers.face[k])
+        if layers.mask[k, mat] == 0 or depth >= thickness:
             continue
-        mat = ints[MAT, i]
-        row = table[mat]
-        c_shear = math.sqrt(row[SHEAR] / row[RHO0])
-        for k in range(n_layers):
-            thickness = layers.thickness[k]
-            axis = layers.axis[k]
-            depth = layers.inward[k] * (real[POS + axis, i] - layers.face[k])
-            if layers.mask[k, mat] == 0 or depth >= thickness:
-                continue
-            ramp = 1.0 - max(depth, 0.0) / thickness
-            rate = layers.strength[k] / thickness * ramp * ramp * dt
-            normal = math.exp(-rate * row[SOUND])
-            tangential = math.exp(-rate * c_shear)
-            for a in range(3):
-                real[VEL + a, i] *= normal if a == axis else tangential
+        ramp = 1.0 - max(depth, 0.0) / thickness
+        rate = layers.strength[k] / thickness * ramp * ramp * dt
+        normal = math.exp(-rate * row[SOUND])
+        tangential = math.exp(-rate * c_shear)
+        for a in range(3):
+            real[VEL + a, i] *= normal if a == axis else tangential

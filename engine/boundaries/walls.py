@@ -26,6 +26,8 @@ its own, from its water neighbours alone (fields wall_water_pressure, wall_water
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from engine._jit import inline, parallel_kernel, prange
@@ -68,7 +70,7 @@ def extrapolate_walls_pairwise(real, ints, n, grid, table, prm, dynamic_before):
         u_sum = np.empty(3)
         for w in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if ints[KIND, w] == WALL and ints[GPLANE, w] < 0:
-                _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before)
+                extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before)
 
 
 @inline
@@ -97,7 +99,7 @@ def _reflect(real, w):
 
 
 @inline
-def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before):
+def extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before):
     """One wall particle's pressure, deviatoric stress, viscous velocity, density and mass (those of a wall
     with no neighbour when no dynamic particle is among its candidates)."""
     xw, yw, zw = real[POS, w], real[POS + 1, w], real[POS + 2, w]
@@ -123,7 +125,7 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
             r2 = dx * dx + dy * dy + dz * dz
             if r2 >= prm.support * prm.support:
                 continue
-            wgt = kernel_value(np.sqrt(r2) / prm.h, prm.kernel, prm.sigma)
+            wgt = kernel_value(math.sqrt(r2) / prm.h, prm.kernel, prm.sigma)
             w_sum += wgt
             # gravity (0, 0, -g) . r_wf
             p_f = real[PRES, f] - prm.gravity * dz * real[RHO, f]
@@ -156,7 +158,7 @@ def _extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any
         w_state, p_state = w_sum - w_fluid, p_sum - p_fluid
     for k in range(6):
         real[SDEV + k, w] = s_sum[k] / w_state if solid and w_state > 0.0 else 0.0
-    norm = np.sqrt(nx * nx + ny * ny + nz * nz)
+    norm = math.sqrt(nx * nx + ny * ny + nz * nz)
     slip = solid and slip_wall and norm > 0.0
     normal = (nx / norm, ny / norm, nz / norm) if slip else (0.0, 0.0, 0.0)
     v_n = (vx * normal[0] + vy * normal[1] + vz * normal[2]) / w_sum if slip else 0.0

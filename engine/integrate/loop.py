@@ -112,7 +112,8 @@ def _evaluate(real, ints, n, resort, bufs, grid, table, classes, prm, geo, count
 
 
 @serial
-def _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag):
+def sample_diagnostics(real, ints, n, grid, table, prm, geo, clock, counters, diag):
+    """Step 9: one time-series row (time, dt, totals, probes) into diag, unless it is full."""
     row = counters[ROWS]
     if row >= diag.shape[0]:
         return
@@ -143,7 +144,7 @@ def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_inte
         dt, limit = stable_dt(real, ints, n, table, prm, bufs.flags)
         clock[DT] = dt
         counters[BINDING] = limit
-        _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag)
+        sample_diagnostics(real, ints, n, grid, table, prm, geo, clock, counters, diag)
     for _ in range(max_steps):
         if clock[T] >= t_stop * (1.0 - 1e-12) or bufs.flags.any():
             break
@@ -165,6 +166,6 @@ def advance(bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_inte
         clock[DT] = new_dt
         counters[BINDING] = limit
         if clock[T] >= clock[NEXT_SAMPLE] * (1.0 - 1e-12):
-            _sample(real, ints, n, grid, table, prm, geo, clock, counters, diag)
+            sample_diagnostics(real, ints, n, grid, table, prm, geo, clock, counters, diag)
             clock[NEXT_SAMPLE] += sample_interval
     counters[COUNT] = n

@@ -35,6 +35,12 @@ class Simulation:
         self.diag = np.full((n_rows, 8 + N_PROBE_QUANTITIES * len(state.probe_names)), np.nan)
         self.rows_taken = 0
         self._steps_per_chunk = 16
+        self._device = None  # the CUDA loop's device state (numerics.backend = "cuda"), else the CPU loop runs
+        if spec.numerics.backend == "cuda":
+            from engine.integrate.cuda_loop import CudaLoop
+
+            self._device = CudaLoop(state.geometry, state.params)
+        self._advance = loop.advance if self._device is None else self._device.advance
 
     # ------------------------------------------------------------------ state
     @property
@@ -74,7 +80,8 @@ class Simulation:
     def initialise(self) -> None:
         """Neighbours, rates and the first dt (call once, after building or restoring)."""
         self.clock[loop.NEXT_SAMPLE] = self.time + self.sample_interval
-        loop.advance(*self._args(), self.time, 0, self.sample_interval, self.clock, self.counters, self.diag, True)
+        self._advance(*self._args(), self.time, 0, self.sample_interval, self.clock, self.counters, self.diag, True)
+        self._to_host()
         errors.raise_flags(self.state.buffers.flags)
 
     def advance_to(self, t_stop: float, should_stop: Callable[[], bool] | None = None,
@@ -86,18 +93,25 @@ class Simulation:
         last_step = self.steps + max_steps if max_steps is not None else None
         while self.time < t_stop * (1.0 - 1e-12) and (last_step is None or self.steps < last_step):
             if should_stop is not None and should_stop():
+                self._to_host()
                 return False
             leg_stop = self._end_relaxation(t_stop)
             started, steps_before = wallclock.perf_counter(), self.steps
             chunk = self._steps_per_chunk if last_step is None else min(self._steps_per_chunk,
                                                                         last_step - self.steps)
-            loop.advance(*self._args(), leg_stop, chunk, self.sample_interval, self.clock,
-                         self.counters, self.diag, False)
+            self._advance(*self._args(), leg_stop, chunk, self.sample_interval, self.clock,
+                          self.counters, self.diag, False)
             self._tune_chunk(wallclock.perf_counter() - started, self.steps - steps_before)
             errors.raise_flags(self.state.buffers.flags)
             if on_chunk is not None:
                 on_chunk()
+        self._to_host()
         return True
+
+    def _to_host(self) -> None:
+        """The CUDA loop's state copied into the host buffers the read-outs use (nothing on the CPU backend)."""
+        if self._device is not None:
+            self._device.to_host(self.state.buffers, self.state.grid)
 
     def _end_relaxation(self, t_stop: float) -> float:
         """Where a scenario relaxes only at first (InitialState.relaxation_until), switch the damping off once

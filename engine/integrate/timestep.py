@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 
 from engine import errors
-from engine._jit import parallel_kernel, prange, serial
+from engine._jit import inline, parallel_kernel, prange, serial
 from engine.materials.table import VISC
 from engine.particles.fields import ACC, CSOUND, DYNAMIC, GPLANE, KIND, MAT, POS, RHO, VEL
 
@@ -20,6 +20,27 @@ FORCE_LIMIT = 1
 VISCOUS_LIMIT = 2
 DRAG_LIMIT = 3
 LIMIT_NAMES = ("cfl", "force", "viscous", "drag")
+
+
+COUNTED, NOT_FINITE, NONPOSITIVE_DENSITY, NOT_COUNTED = 0, 1, 2, 3
+
+
+@inline
+def stability_terms(real, ints, i, table):
+    """(what particle i is, c + |v| [m/s], |v| [m/s], |a| [m/s^2], nu [m^2/s]): COUNTED for a dynamic, non-ghost
+    particle with a finite state and a positive density, NOT_FINITE, NONPOSITIVE_DENSITY, else NOT_COUNTED."""
+    if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
+        return NOT_COUNTED, 0.0, 0.0, 0.0, 0.0
+    v2 = real[VEL, i] ** 2 + real[VEL + 1, i] ** 2 + real[VEL + 2, i] ** 2
+    a2 = real[ACC, i] ** 2 + real[ACC + 1, i] ** 2 + real[ACC + 2, i] ** 2
+    rho = real[RHO, i]
+    check = v2 + a2 + rho + real[POS, i] + real[POS + 1, i] + real[POS + 2, i]
+    if not math.isfinite(check):
+        return NOT_FINITE, 0.0, 0.0, 0.0, 0.0
+    if rho <= 0.0:
+        return NONPOSITIVE_DENSITY, 0.0, 0.0, 0.0, 0.0
+    speed = math.sqrt(v2)
+    return COUNTED, real[CSOUND, i] + speed, speed, math.sqrt(a2), table[ints[MAT, i], VISC] / rho
 
 
 @parallel_kernel
@@ -31,22 +52,15 @@ def _reduce(real, ints, n, table):
     bad = 0
     nonpositive = 0
     for i in prange(n):
-        if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
-            continue
-        v2 = real[VEL, i] ** 2 + real[VEL + 1, i] ** 2 + real[VEL + 2, i] ** 2
-        a2 = real[ACC, i] ** 2 + real[ACC + 1, i] ** 2 + real[ACC + 2, i] ** 2
-        rho = real[RHO, i]
-        check = v2 + a2 + rho + real[POS, i] + real[POS + 1, i] + real[POS + 2, i]
-        if not math.isfinite(check):
+        state, signal_i, speed_i, acc_i, nu_i = stability_terms(real, ints, i, table)
+        if state == NOT_FINITE:
             bad += 1
-            continue
-        if rho <= 0.0:
+        elif state == NONPOSITIVE_DENSITY:
             nonpositive += 1
-            continue
-        signal = max(signal, real[CSOUND, i] + math.sqrt(v2))
-        speed = max(speed, math.sqrt(v2))
-        acc = max(acc, math.sqrt(a2))
-        nu = max(nu, table[ints[MAT, i], VISC] / rho)
+        signal = max(signal, signal_i)
+        speed = max(speed, speed_i)
+        acc = max(acc, acc_i)
+        nu = max(nu, nu_i)
     return signal, acc, nu, speed, bad, nonpositive
 
 
@@ -54,6 +68,13 @@ def _reduce(real, ints, n, table):
 def stable_dt(real, ints, n, table, prm, flags):
     """Stable dt [s] and the index of the binding limit; sets the NaN, negative-density and collapse flags."""
     signal, acc, nu, speed, bad, nonpositive = _reduce(real, ints, n, table)
+    return dt_from_maxima(signal, acc, nu, speed, bad, nonpositive, prm, flags)
+
+
+@inline
+def dt_from_maxima(signal, acc, nu, speed, bad, nonpositive, prm, flags):
+    """stable_dt from the particles' largest c + |v|, |a|, nu and |v| and the counts of non-finite and non-positive
+    density states (also the CUDA loop's, engine.integrate.cuda_loop, which reduces them on the device)."""
     if bad > 0:
         flags[errors.NAN] = 1
     if nonpositive > 0:

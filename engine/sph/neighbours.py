@@ -73,19 +73,27 @@ def cell_index(real, i, grid):
 
 @parallel_kernel
 def _bin(real, ints, n, grid, cells, drop_ghosts, outflow, flags):
-    n_cells = grid.start.size - 1
     for i in prange(n):
-        c = cell_index(real, i, grid)
-        if c < 0:
-            c = n_cells  # kept, in an overflow bin after every cell, outside every neighbour search
-            if ints[KIND, i] != OUTFLOW:
-                if outflow and ints[KIND, i] == DYNAMIC:
-                    ints[KIND, i] = OUTFLOW
-                else:
-                    flags[errors.ESCAPED] = 1
-        if drop_ghosts and ints[GPLANE, i] >= 0:
-            c = n_cells + 1  # discarded
-        cells[i] = c
+        cells[i] = sort_bin(real, ints, i, grid, drop_ghosts, outflow, flags)
+
+
+@inline
+def sort_bin(real, ints, i, grid, drop_ghosts, outflow, flags):
+    """The bin particle i is sorted into: its cell; n_cells (kept after every cell, outside every search) when
+    it is outside the grid, where a dynamic particle becomes OUTFLOW when `outflow` and else raises
+    errors.ESCAPED; n_cells + 1 (discarded) for a ghost when `drop_ghosts`."""
+    n_cells = grid.start.size - 1
+    c = cell_index(real, i, grid)
+    if c < 0:
+        c = n_cells
+        if ints[KIND, i] != OUTFLOW:
+            if outflow and ints[KIND, i] == DYNAMIC:
+                ints[KIND, i] = OUTFLOW
+            else:
+                flags[errors.ESCAPED] = 1
+    if drop_ghosts and ints[GPLANE, i] >= 0:
+        c = n_cells + 1
+    return c
 
 
 @serial
@@ -187,14 +195,19 @@ def moved_beyond(real, reference, n, limit):
     exact re-sort trigger of the skin (two particles that each moved at most skin / 2 since the sort are found
     by a search of support + skin over the cells they were sorted into)."""
     beyond = 0
-    limit2 = limit * limit
     for i in prange(n):
-        dx = real[POS, i] - reference[0, i]
-        dy = real[POS + 1, i] - reference[1, i]
-        dz = real[POS + 2, i] - reference[2, i]
-        if not dx * dx + dy * dy + dz * dz <= limit2:  # NaN too
+        if moved_from(real, reference, i, limit):
             beyond += 1
     return beyond > 0
+
+
+@inline
+def moved_from(real, reference, i, limit):
+    """Whether particle i is more than `limit` [m] from its `reference` position, or not finite."""
+    dx = real[POS, i] - reference[0, i]
+    dy = real[POS + 1, i] - reference[1, i]
+    dz = real[POS + 2, i] - reference[2, i]
+    return not dx * dx + dy * dy + dz * dz <= limit * limit  # NaN too
 
 
 @serial

@@ -79,7 +79,7 @@ def compute_rates_pairwise(real, ints, n, grid, table, classes, art_stress, prm)
         for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
             if ints[KIND, i] != DYNAMIC or ints[GPLANE, i] >= 0:
                 continue
-            block_pairs += _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v,
+            block_pairs += rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v,
                                      moment, hg, hg_mats, s_full, ds, sums)
         pairs_total += block_pairs
     return pairs_total
@@ -127,7 +127,7 @@ def _pore_pressure_push(real, i, row, sums, mats):
 
 
 @inline
-def _rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, hg, hg_mats, s_full,
+def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, hg, hg_mats, s_full,
               ds, sums):
     h = prm.h
     row_i = table[ints[MAT, i]]

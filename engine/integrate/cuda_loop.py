@@ -1,0 +1,350 @@
+"""The time loop on an NVIDIA GPU (spec `numerics.backend = "cuda"`, numba-cuda).
+
+The steps of the CPU loop (engine.integrate.loop, whose docstring lists them), each a CUDA kernel of one thread
+per particle that calls the CPU loop's own per-particle functions (kick_drift_at, rates_of, extrapolate_wall,
+update_material_state_at, ...): the physics is written once, and numba-cuda compiles those Numba functions for
+the device. The state stays on the device between calls; the host drives the steps and reads two small arrays
+per step (the skin's re-sort trigger, and the maxima that set dt, engine.integrate.timestep.dt_from_maxima).
+The cell sort bins on the device with atomics, takes the bins' prefix sum on the host, scatters with atomics
+and restores each bin's particle order with a pass per bin, so particles end in the CPU sort's order and the
+pair sums run in the same order. Samples and outputs copy the state back to the host.
+
+On the GPU so far: water and solids with walls, absorbing layers and probes. Not yet (a clear error): symmetry
+planes and periodic axes (their images are appended serially), the nozzle inflow, and axisymmetric runs.
+The solid laws' few scratch matrices (principal stresses, artificial stress) come from the device heap
+(numba-cuda's NRT), which is slow; water allocates nothing.
+
+Under numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1) the kernels run as Python on the CPU, and so does the
+rest of the engine (engine._jit): that is how the tests compare this loop with the CPU's.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from engine._jit import CUDA_SIMULATOR
+from engine.boundaries.absorbing import damp_in_layers
+from engine.boundaries.walls import extrapolate_wall
+from engine.errors import BackendUnavailable
+from engine.integrate import loop
+from engine.integrate.scheme import kick_at, kick_drift_at, update_pressure_at
+from engine.integrate.timestep import NONPOSITIVE_DENSITY, NOT_FINITE, dt_from_maxima, stability_terms
+from engine.materials.table import IS_SOLID
+from engine.materials.update import update_material_state_at
+from engine.particles.fields import DYNAMIC, GPLANE, KIND, POS, WALL
+from engine.sph import hourglass, pairs
+from engine.sph.neighbours import moved_from, sort_bin
+from engine.sph.rates import rates_of
+
+try:
+    from numba import cuda
+except ImportError as exc:  # numba-cuda not installed
+    raise BackendUnavailable("numerics.backend = 'cuda' needs numba-cuda: pip install 'jetsph[cuda]' "
+                             "(numba-cuda[cu12])") from exc
+
+THREADS = 128  # threads per block
+SIMULATOR_THREADS = 4
+N_HOURGLASS_SUMS = hourglass.N_SUMS  # module constants: CUDA local arrays need compile-time shapes
+N_PAIR_SUMS = pairs.N_SUMS
+# tally slots (int64): pairs, newly failed, particles beyond the skin, non-finite states, non-positive densities
+PAIRS, NEWLY_FAILED, BEYOND, NOT_FINITE_STATES, NONPOSITIVE_STATES = 0, 1, 2, 3, 4
+N_TALLY = 5
+# maxima slots (float64): c + |v|, |a|, nu, |v|
+SIGNAL, ACCELERATION, VISCOSITY, SPEED = 0, 1, 2, 3
+
+if not CUDA_SIMULATOR:  # the solid laws' scratch matrices (np.empty) need the device heap
+    cuda.config.CUDA_ENABLE_NRT = True
+
+
+# ---------------------------------------------------------------------------------------------- kernels
+# Grid-stride loops: a launch of any size covers every particle (the simulator runs one small block).
+@cuda.jit(cache=True)
+def _kick_drift(real, ints, n, dt):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            kick_drift_at(real, ints, i, dt)
+
+
+@cuda.jit(cache=True)
+def _kick(real, ints, n, dt):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            kick_at(real, ints, i, dt)
+
+
+@cuda.jit(cache=True)
+def _damp(real, ints, n, table, layers, dt):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            damp_in_layers(real, ints, i, table, layers, dt)
+
+
+@cuda.jit(cache=True)
+def _update_pressure(real, ints, n, table, art_stress, ambient):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC:
+            update_pressure_at(real, ints, i, table, art_stress, ambient)
+
+
+@cuda.jit(cache=True)
+def _walls(real, ints, n, grid, table, prm, any_solid, dynamic_before):
+    ranges = cuda.local.array((2, 25), np.int64)
+    s_sum = cuda.local.array(6, np.float64)
+    u_sum = cuda.local.array(3, np.float64)
+    for w in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, w] == WALL and ints[GPLANE, w] < 0:
+            extrapolate_wall(real, ints, w, grid, table, prm, ranges, s_sum, u_sum, any_solid, dynamic_before)
+
+
+@cuda.jit(cache=True)
+def _rates(real, ints, n, grid, table, classes, art_stress, prm, tally):
+    ranges = cuda.local.array((2, 25), np.int64)
+    s_i = cuda.local.array(6, np.float64)
+    grad_v = cuda.local.array((3, 3), np.float64)
+    moment = cuda.local.array((3, 3), np.float64)
+    hg = cuda.local.array(N_HOURGLASS_SUMS, np.float64)
+    hg_mats = cuda.local.array((3, 3, 3), np.float64)
+    s_full = cuda.local.array((3, 3), np.float64)
+    ds = cuda.local.array(6, np.float64)
+    sums = cuda.local.array(N_PAIR_SUMS, np.float64)
+    found = 0
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            found += rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment,
+                              hg, hg_mats, s_full, ds, sums)
+    cuda.atomic.add(tally, PAIRS, found)
+
+
+@cuda.jit(cache=True)
+def _update_material(real, ints, n, table, layers, time, dt, tally):
+    newly = 0
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+            newly += update_material_state_at(real, ints, i, table, layers, time, dt)
+    if newly > 0:
+        cuda.atomic.add(tally, NEWLY_FAILED, newly)
+
+
+@cuda.jit(cache=True)
+def _stability(real, ints, n, table, maxima, tally):
+    signal = acc = nu = speed = 0.0
+    not_finite = nonpositive = 0
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        state, signal_i, speed_i, acc_i, nu_i = stability_terms(real, ints, i, table)
+        not_finite += state == NOT_FINITE
+        nonpositive += state == NONPOSITIVE_DENSITY
+        signal = max(signal, signal_i)
+        speed = max(speed, speed_i)
+        acc = max(acc, acc_i)
+        nu = max(nu, nu_i)
+    cuda.atomic.add(tally, NOT_FINITE_STATES, not_finite)
+    cuda.atomic.add(tally, NONPOSITIVE_STATES, nonpositive)
+    cuda.atomic.max(maxima, SIGNAL, signal)
+    cuda.atomic.max(maxima, ACCELERATION, acc)
+    cuda.atomic.max(maxima, VISCOSITY, nu)
+    cuda.atomic.max(maxima, SPEED, speed)
+
+
+@cuda.jit(cache=True)
+def _moved(real, reference, n, limit, tally):
+    beyond = 0
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        beyond += moved_from(real, reference, i, limit)
+    if beyond > 0:
+        cuda.atomic.add(tally, BEYOND, beyond)
+
+
+@cuda.jit(cache=True)
+def _remember(real, reference, n):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        for a in range(3):
+            reference[a, i] = real[POS + a, i]
+
+
+@cuda.jit(cache=True)
+def _bin(real, ints, n, grid, drop_ghosts, outflow, flags, cells, counts):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        c = sort_bin(real, ints, i, grid, drop_ghosts, outflow, flags)
+        cells[i] = c
+        cuda.atomic.add(counts, c, 1)
+
+
+@cuda.jit(cache=True)
+def _scatter(cells, n, cursor, order):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        order[cuda.atomic.add(cursor, cells[i], 1)] = i
+
+
+@cuda.jit(cache=True)
+def _order_bins(bounds, order, n_bins):
+    """Each bin's particles back in index order (insertion sort; a bin holds a few): the CPU's stable order."""
+    for c in range(cuda.grid(1), n_bins, cuda.gridsize(1)):
+        for k in range(bounds[c] + 1, bounds[c + 1]):
+            value = order[k]
+            m = k - 1
+            while m >= bounds[c] and order[m] > value:
+                order[m + 1] = order[m]
+                m -= 1
+            order[m + 1] = value
+
+
+@cuda.jit(cache=True)
+def _gather(data, order, n, out):
+    """out[:, k] <- data[:, order[k]] for k < n (the sort's reorder, into the spare buffer)."""
+    for k in range(cuda.grid(1), n, cuda.gridsize(1)):
+        for row in range(data.shape[0]):
+            out[row, k] = data[row, order[k]]
+
+
+def _launch(kernel, count, *args) -> None:
+    """kernel over `count` items: a thread each on a GPU, SIMULATOR_THREADS in all under the simulator (which
+    runs a Python thread per CUDA thread)."""
+    if count > 0:
+        blocks, threads = (1, SIMULATOR_THREADS) if CUDA_SIMULATOR else ((count + THREADS - 1) // THREADS, THREADS)
+        kernel[blocks, threads](*args)
+
+
+def _on_device(arrays):
+    """A NamedTuple with its arrays copied to the device (its scalars as they are)."""
+    return type(arrays)(*[cuda.to_device(np.ascontiguousarray(a)) if isinstance(a, np.ndarray) else a
+                          for a in arrays])
+
+
+# ------------------------------------------------------------------------------------------------- loop
+class CudaLoop:
+    """The device copy of one run's state, and `advance`, the CPU loop's `advance` (same arguments) on it."""
+
+    def __init__(self, geometry, params):
+        missing = [what for what, present in (
+            ("symmetry planes", geometry.symmetry.axis.size > 0),
+            ("periodic axes", geometry.periodic.axis.size > 0),
+            ("a nozzle inflow", geometry.inflow.active),
+            ("axisymmetric runs", params.axisymmetric)) if present]
+        if missing:
+            raise BackendUnavailable(f"numerics.backend = 'cuda' does not run {', '.join(missing)} yet; use "
+                                     "numerics.backend = 'cpu'")
+        if not cuda.is_available():
+            raise BackendUnavailable("numerics.backend = 'cuda' but no CUDA GPU was found (numba-cuda's "
+                                     "cuda.is_available() is False); use numerics.backend = 'cpu'")
+        self.device = None
+
+    def _upload(self, bufs, grid, table, classes, geo) -> None:
+        d = {name: cuda.to_device(getattr(bufs, name)) for name in
+             ("real", "ints", "art_stress", "cells", "order", "flags", "sorted_position", "dynamic_before")}
+        d["grid"] = _on_device(grid)
+        d["table"], d["classes"] = cuda.to_device(table), cuda.to_device(classes)
+        d["layers"] = _on_device(geo.absorbing)
+        d["counts"] = cuda.device_array(grid.start.size + 1, dtype=np.int64)  # every cell, overflow, discarded
+        d["cursor"] = cuda.device_array(grid.start.size + 1, dtype=np.int64)
+        d["bounds"] = cuda.device_array(grid.start.size + 2, dtype=np.int64)
+        d["real_spare"] = cuda.device_array_like(bufs.real)  # the sort's reorder target (device memory: 2x state)
+        d["ints_spare"] = cuda.device_array_like(bufs.ints)
+        d["tally"] = cuda.device_array(N_TALLY, dtype=np.int64)
+        d["maxima"] = cuda.device_array(4, dtype=np.float64)
+        self.device = d
+        self.any_solid = bool(table[:, IS_SOLID].max() > 0.0)
+
+    def to_host(self, bufs, grid) -> None:
+        """Copy the device state into the host buffers (for outputs, samples and checkpoints)."""
+        if self.device is None:
+            return
+        d = self.device
+        for name in ("real", "ints", "art_stress", "sorted_position"):
+            d[name].copy_to_host(getattr(bufs, name))
+        d["grid"].start.copy_to_host(grid.start)
+
+    # ---------------------------------------------------------------------------------------- neighbours
+    def _sort(self, n, prm) -> int:
+        d = self.device
+        d["counts"].copy_to_device(np.zeros(d["counts"].size, dtype=np.int64))
+        _launch(_bin, n, d["real"], d["ints"], n, d["grid"], True, prm.outflow, d["flags"], d["cells"], d["counts"])
+        bounds = np.zeros(d["bounds"].size, dtype=np.int64)
+        np.cumsum(d["counts"].copy_to_host(), out=bounds[1:])
+        n_cells = d["grid"].start.size - 1
+        d["grid"].start.copy_to_device(bounds[: n_cells + 1])
+        d["cursor"].copy_to_device(bounds[:-1])
+        d["bounds"].copy_to_device(bounds)
+        _launch(_scatter, n, d["cells"], n, d["cursor"], d["order"])
+        _launch(_order_bins, bounds.size - 1, d["bounds"], d["order"], bounds.size - 1)
+        kept = int(bounds[n_cells + 1])  # escaped particles stay after every cell; ghosts (none here) dropped
+        for name in ("real", "ints"):  # reordered into the spare buffer, which becomes the state
+            _launch(_gather, kept, d[name], d["order"], kept, d[name + "_spare"])
+            d[name], d[name + "_spare"] = d[name + "_spare"], d[name]
+        return kept
+
+    def _neighbours(self, n, prm, counters) -> int:
+        d = self.device
+        n = self._sort(n, prm)
+        _launch(_remember, n, d["real"], d["sorted_position"], n)
+        kind = d["ints"][KIND].copy_to_host()[:n]
+        before = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(kind == DYNAMIC, out=before[1:])
+        d["dynamic_before"][: n + 1].copy_to_device(before)
+        counters[loop.SORTS] += 1
+        return n
+
+    def _evaluate(self, n, resort, table, prm, counters) -> int:
+        d = self.device
+        if resort:
+            n = self._neighbours(n, prm, counters)
+        _launch(_update_pressure, n, d["real"], d["ints"], n, d["table"], d["art_stress"], prm.ambient_pressure)
+        _launch(_walls, n, d["real"], d["ints"], n, d["grid"], d["table"], prm, self.any_solid, d["dynamic_before"])
+        _launch(_rates, n, d["real"], d["ints"], n, d["grid"], d["table"], d["classes"], d["art_stress"], prm,
+                d["tally"])
+        return n
+
+    # --------------------------------------------------------------------------------------------- steps
+    def _stable_dt(self, n, prm, flags):
+        d = self.device
+        d["maxima"].copy_to_device(np.zeros(4))
+        _launch(_stability, n, d["real"], d["ints"], n, d["table"], d["maxima"], d["tally"])
+        tally, maxima = d["tally"].copy_to_host(), d["maxima"].copy_to_host()
+        flags |= d["flags"].copy_to_host()
+        dt, limit = dt_from_maxima(maxima[SIGNAL], maxima[ACCELERATION], maxima[VISCOSITY], maxima[SPEED],
+                                   tally[NOT_FINITE_STATES], tally[NONPOSITIVE_STATES], prm, flags)
+        return dt, limit, tally
+
+    def _sample(self, n, bufs, grid, table, prm, geo, clock, counters, diag) -> None:
+        self.to_host(bufs, grid)
+        loop.sample_diagnostics(bufs.real, bufs.ints, n, grid, table, prm, geo, clock, counters, diag)
+
+    def advance(self, bufs, grid, table, classes, prm, geo, t_stop, max_steps, sample_interval, clock, counters,
+                diag, start) -> None:
+        """engine.integrate.loop.advance on the device; `start` (a fresh or restored host state) uploads it."""
+        prm = _on_device(prm)
+        n = int(counters[loop.COUNT])
+        reset = np.zeros(N_TALLY, dtype=np.int64)
+        if start:
+            self._upload(bufs, grid, table, classes, geo)
+            d = self.device
+            d["tally"].copy_to_device(reset)
+            n = self._evaluate(n, True, table, prm, counters)
+            clock[loop.DT], counters[loop.BINDING], _ = self._stable_dt(n, prm, bufs.flags)
+            self._sample(n, bufs, grid, table, prm, geo, clock, counters, diag)
+        d = self.device
+        layers = geo.absorbing.axis.size > 0
+        for _ in range(max_steps):
+            if clock[loop.T] >= t_stop * (1.0 - 1e-12) or bufs.flags.any():
+                break
+            dt = min(clock[loop.DT], t_stop - clock[loop.T])
+            d["tally"].copy_to_device(reset)
+            _launch(_kick_drift, n, d["real"], d["ints"], n, dt)
+            _launch(_moved, n, d["real"], d["sorted_position"], n, 0.5 * prm.skin, d["tally"])
+            resort = d["tally"].copy_to_host()[BEYOND] > 0
+            n = self._evaluate(n, resort, table, prm, counters)
+            _launch(_kick, n, d["real"], d["ints"], n, dt)
+            if layers:
+                _launch(_damp, n, d["real"], d["ints"], n, d["table"], d["layers"], dt)
+            clock[loop.T] += dt
+            _launch(_update_material, n, d["real"], d["ints"], n, d["table"], d["layers"], clock[loop.T], dt,
+                    d["tally"])
+            new_dt, limit, tally = self._stable_dt(n, prm, bufs.flags)
+            counters[loop.STEPS] += 1
+            counters[loop.PAIRS] += tally[PAIRS]
+            clock[loop.DT] = new_dt
+            counters[loop.BINDING] = limit
+            if clock[loop.T] >= clock[loop.NEXT_SAMPLE] * (1.0 - 1e-12):
+                self._sample(n, bufs, grid, table, prm, geo, clock, counters, diag)
+                clock[loop.NEXT_SAMPLE] += sample_interval
+        counters[loop.COUNT] = n
+        if bufs.flags.any():  # the caller raises them and keeps the host's state: the state of that step
+            self.to_host(bufs, grid)
