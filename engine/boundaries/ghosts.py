@@ -8,7 +8,7 @@ plane index after the other keeps that order.
 """
 from __future__ import annotations
 
-from engine._jit import parallel_kernel, prange, serial
+from engine._jit import inline, parallel_kernel, prange, serial
 from engine.boundaries.periodic import shift_into
 from engine.boundaries.symmetry import mirror_into
 from engine.particles.fields import GPLANE, KIND, POS, WALL
@@ -39,11 +39,18 @@ def refresh_ghosts(real, ints, ghost_list, count, planes, periodic, walls_only):
             g, src = ghost_list[0, k], ghost_list[1, k]
             if ints[GPLANE, g] != index or (walls_only and ints[KIND, g] != WALL):
                 continue
-            if index < n_planes:
-                mirror_into(real, ints, src, g, index, planes.axis[index], planes.position[index])
-            else:
-                p = index - n_planes
-                a = periodic.axis[p]
-                period = periodic.upper[p] - periodic.lower[p]
-                shift = period if real[POS + a, g] > real[POS + a, src] else -period
-                shift_into(real, ints, src, g, index, a, shift)
+            refresh_image(real, ints, g, src, index, planes, periodic)
+
+
+@inline
+def refresh_image(real, ints, g, src, index, planes, periodic):
+    """Rewrite image g (ghost index `index`: a plane's, then a periodic axis's) from its source src."""
+    n_planes = planes.axis.size
+    if index < n_planes:
+        mirror_into(real, ints, src, g, index, planes.axis[index], planes.position[index])
+    else:
+        p = index - n_planes
+        a = periodic.axis[p]
+        period = periodic.upper[p] - periodic.lower[p]
+        shift = period if real[POS + a, g] > real[POS + a, src] else -period
+        shift_into(real, ints, src, g, index, a, shift)

@@ -15,7 +15,7 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, serial
-from engine.particles.fields import DYNAMIC, GPLANE, INFLOW, KIND, POS, POS0, VEL
+from engine.particles.fields import DYNAMIC, GPLANE, INFLOW, KIND, POS, POS0, VEL, copy_particle
 
 
 class Inflow(NamedTuple):
@@ -56,30 +56,41 @@ def advance_inflow(real, ints, n, inflow, dt, time, flags):
     if not inflow.active:
         return n
     total = n
-    capacity = real.shape[1]
-    d = inflow.direction
     speed = scheduled_speed(inflow.schedule, time)
     for i in range(n):
-        if ints[KIND, i] != INFLOW or ints[GPLANE, i] >= 0:
+        if not move_buffer_particle(real, ints, i, inflow, speed, dt):
             continue
-        past = 0.0
-        for a in range(3):
-            real[VEL + a, i] = speed * d[a]
-            real[POS + a, i] += dt * real[VEL + a, i]
-            past += (real[POS + a, i] - inflow.exit[a]) * d[a]
-        if past < 0.0:
-            continue
-        ints[KIND, i] = DYNAMIC
-        if speed <= 0.0:
-            continue
-        if total >= capacity:
+        if total >= real.shape[1]:
             flags[errors.CAPACITY] = 1
             return total
-        real[:, total] = real[:, i]
-        ints[:, total] = ints[:, i]
-        ints[KIND, total] = INFLOW
-        for a in range(3):
-            real[POS + a, total] -= inflow.buffer_length * d[a]
-            real[POS0 + a, total] = real[POS + a, total]
+        refill_behind(real, ints, i, total, inflow)
         total += 1
     return total
+
+
+@inline
+def move_buffer_particle(real, ints, i, inflow, speed, dt):
+    """Move nozzle particle i at the jet `speed` [m/s] by dt [s] and release it (DYNAMIC) once past the exit;
+    returns whether it was released while the jet runs, so the buffer needs a particle behind it."""
+    if ints[KIND, i] != INFLOW or ints[GPLANE, i] >= 0:
+        return False
+    d = inflow.direction
+    past = 0.0
+    for a in range(3):
+        real[VEL + a, i] = speed * d[a]
+        real[POS + a, i] += dt * real[VEL + a, i]
+        past += (real[POS + a, i] - inflow.exit[a]) * d[a]
+    if past < 0.0:
+        return False
+    ints[KIND, i] = DYNAMIC
+    return speed > 0.0
+
+
+@inline
+def refill_behind(real, ints, i, slot, inflow):
+    """Slot `slot` <- a nozzle particle one buffer length behind released particle i."""
+    copy_particle(real, ints, i, slot)
+    ints[KIND, slot] = INFLOW
+    for a in range(3):
+        real[POS + a, slot] -= inflow.buffer_length * inflow.direction[a]
+        real[POS0 + a, slot] = real[POS + a, slot]

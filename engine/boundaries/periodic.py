@@ -38,16 +38,22 @@ def periodic_axes(axes: list[tuple[int, float, float]]) -> PeriodicAxes:
 def wrap_periodic(real, ints, n, periodic):
     """Move particles that left [lower, upper) on a periodic axis back by one period (initial position too,
     so travel distances stay continuous)."""
-    axis, lower, upper = periodic.axis, periodic.lower, periodic.upper
     for i in prange(n):
-        if ints[GPLANE, i] >= 0 or ints[KIND, i] == OUTFLOW:
-            continue
-        for k in range(axis.size):
-            a = axis[k]
-            period = upper[k] - lower[k]
-            shift = period if real[POS + a, i] < lower[k] else (-period if real[POS + a, i] >= upper[k] else 0.0)
-            real[POS + a, i] += shift
-            real[POS0 + a, i] += shift
+        wrap_at(real, ints, i, periodic)
+
+
+@inline
+def wrap_at(real, ints, i, periodic):
+    """wrap_periodic of particle i (ghosts and outflow left as they are)."""
+    if ints[GPLANE, i] >= 0 or ints[KIND, i] == OUTFLOW:
+        return
+    axis, lower, upper = periodic.axis, periodic.lower, periodic.upper
+    for k in range(axis.size):
+        a = axis[k]
+        period = upper[k] - lower[k]
+        shift = period if real[POS + a, i] < lower[k] else (-period if real[POS + a, i] >= upper[k] else 0.0)
+        real[POS + a, i] += shift
+        real[POS0 + a, i] += shift
 
 
 @inline
@@ -69,15 +75,23 @@ def add_periodic_images(real, ints, n, periodic, reach, first_index, sources, fl
         period = upper[k] - lower[k]
         upto = total
         for i in range(upto):
-            if ints[KIND, i] == OUTFLOW:
-                continue
-            x = real[POS + a, i]
-            for shift in (period, -period):  # near the lower face, near the upper one (both in a short period)
-                if (x - lower[k] < reach) if shift > 0.0 else (upper[k] - x <= reach):
+            wanted = images_wanted(real, ints, i, a, lower[k], upper[k], reach)
+            for side in range(2):  # near the lower face (shifted up), near the upper one (both in a short period)
+                if wanted & (1 << side):
                     if total >= real.shape[1]:
                         flags[errors.CAPACITY] = 1
                         return total
-                    shift_into(real, ints, i, total, first_index + k, a, shift)
+                    shift_into(real, ints, i, total, first_index + k, a, period if side == 0 else -period)
                     sources[total] = i
                     total += 1
     return total
+
+
+@inline
+def images_wanted(real, ints, i, a, lower, upper, reach):
+    """Which images particle i gets on periodic axis a: bit 0 within `reach` [m] of the lower face (its image
+    one period up), bit 1 of the upper face (one period down); 0 for outflow."""
+    if ints[KIND, i] == OUTFLOW:
+        return 0
+    x = real[POS + a, i]
+    return (1 if x - lower < reach else 0) | (2 if upper - x <= reach else 0)

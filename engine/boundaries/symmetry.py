@@ -30,6 +30,7 @@ from engine.particles.fields import (
     VEL,
     WALL_NORMAL,
     XSPH,
+    copy_particle,
 )
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z
@@ -53,8 +54,7 @@ def symmetry_planes(planes: list[tuple[int, float]]) -> SymmetryPlanes:
 @inline
 def copy_as_ghost(real, ints, src, dst, ghost_index):
     """Copy particle src into slot dst as a ghost of index ghost_index."""
-    real[:, dst] = real[:, src]
-    ints[:, dst] = ints[:, src]
+    copy_particle(real, ints, src, dst)
     ints[GPLANE, dst] = ghost_index
 
 
@@ -74,6 +74,14 @@ def mirror_into(real, ints, src, dst, ghost_index, a, c):
             real[DISP_GRAD + 3 * b + a, dst] = -real[DISP_GRAD + 3 * b + a, src]
 
 
+@inline
+def mirror_wanted(real, ints, i, a, c, reach):
+    """Whether particle i is within `reach` [m] of the plane x_a = c and so gets a ghost there (a particle ON
+    the plane, pore water of paper 000 §3.2, keeps its image when round-off moves it just below)."""
+    d = real[POS + a, i] - c
+    return -1e-9 * reach <= d < reach and ints[KIND, i] != OUTFLOW
+
+
 @serial
 def add_symmetry_ghosts(real, ints, n, planes, reach, sources, flags):
     """Append ghosts of the particles within `reach` [m] of a plane after the n particles (sources[g] <- the
@@ -84,10 +92,7 @@ def add_symmetry_ghosts(real, ints, n, planes, reach, sources, flags):
         c = planes.position[k]
         upto = total
         for i in range(upto):
-            d = real[POS + a, i] - c
-            if d < -1e-9 * reach or d >= reach:  # a particle ON the plane (pore water, paper 000
-                continue  # §3.2) keeps its image when round-off moves it just below
-            if ints[KIND, i] == OUTFLOW:
+            if not mirror_wanted(real, ints, i, a, c, reach):
                 continue
             if total >= real.shape[1]:
                 flags[errors.CAPACITY] = 1

@@ -9,8 +9,8 @@ The cell sort bins on the device with atomics, takes the bins' prefix sum on the
 and restores each bin's particle order with a pass per bin, so particles end in the CPU sort's order and the
 pair sums run in the same order. Samples and outputs copy the state back to the host.
 
-On the GPU so far: water and solids with walls, absorbing layers and probes. Not yet (a clear error): symmetry
-planes and periodic axes (their images are appended serially), the nozzle inflow, and axisymmetric runs.
+Serial steps of the CPU loop (symmetry ghosts, periodic images, the nozzle's refills) are a marking pass, a
+prefix sum of the marks on the host, and a writing pass, so appended particles take the CPU's slots too.
 The solid laws' few scratch matrices (principal stresses, artificial stress) come from the device heap
 (numba-cuda's NRT), which is slow; water allocates nothing.
 
@@ -21,8 +21,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from engine import errors
 from engine._jit import CUDA_SIMULATOR
 from engine.boundaries.absorbing import damp_in_layers
+from engine.boundaries.ghosts import refresh_image
+from engine.boundaries.inflow import move_buffer_particle, refill_behind, scheduled_speed
+from engine.boundaries.periodic import images_wanted, shift_into, wrap_at
+from engine.boundaries.symmetry import mirror_into, mirror_wanted
 from engine.boundaries.walls import extrapolate_wall
 from engine.errors import BackendUnavailable
 from engine.integrate import loop
@@ -32,6 +37,7 @@ from engine.materials.table import IS_SOLID
 from engine.materials.update import update_material_state_at
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, POS, WALL
 from engine.sph import hourglass, pairs
+from engine.sph.axisymmetric import planar_mass_at, reflect_at
 from engine.sph.neighbours import moved_from, sort_bin
 from engine.sph.rates import rates_of
 
@@ -195,6 +201,91 @@ def _gather(data, order, n, out):
             out[row, k] = data[row, order[k]]
 
 
+@cuda.jit(cache=True)
+def _wrap(real, ints, n, periodic):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        wrap_at(real, ints, i, periodic)
+
+
+@cuda.jit(cache=True)
+def _mirror_marks(real, ints, n, a, c, reach, marks):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        marks[i] = 1 if mirror_wanted(real, ints, i, a, c, reach) else 0
+
+
+@cuda.jit(cache=True)
+def _mirror_images(real, ints, n, total, index, a, c, marks, offsets, sources):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if marks[i] != 0:
+            slot = total + offsets[i]
+            mirror_into(real, ints, i, slot, index, a, c)
+            sources[slot] = i
+
+
+@cuda.jit(cache=True)
+def _periodic_marks(real, ints, n, a, lower, upper, reach, marks):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        marks[i] = images_wanted(real, ints, i, a, lower, upper, reach)
+
+
+@cuda.jit(cache=True)
+def _periodic_images(real, ints, n, total, index, a, period, marks, offsets, sources):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        slot = total + offsets[i]
+        for side in range(2):  # as engine.boundaries.periodic.add_periodic_images: lower face first
+            if marks[i] & (1 << side):
+                shift_into(real, ints, i, slot, index, a, period if side == 0 else -period)
+                sources[slot] = i
+                slot += 1
+
+
+@cuda.jit(cache=True)
+def _invert_order(order, n, inverse):
+    for k in range(cuda.grid(1), n, cuda.gridsize(1)):
+        inverse[order[k]] = k
+
+
+@cuda.jit(cache=True)
+def _list_ghosts(owned, n, sources, inverse, ghost_list):
+    """engine.boundaries.ghosts.index_ghosts after _invert_order."""
+    for g in range(owned + cuda.grid(1), n, cuda.gridsize(1)):
+        ghost_list[0, g - owned] = inverse[g]
+        ghost_list[1, g - owned] = inverse[sources[g]]
+
+
+@cuda.jit(cache=True)
+def _refresh(real, ints, ghost_list, count, index, planes, periodic, walls_only):
+    for k in range(cuda.grid(1), count, cuda.gridsize(1)):
+        g, src = ghost_list[0, k], ghost_list[1, k]
+        if ints[GPLANE, g] == index and (not walls_only or ints[KIND, g] == WALL):
+            refresh_image(real, ints, g, src, index, planes, periodic)
+
+
+@cuda.jit(cache=True)
+def _move_buffer(real, ints, n, inflow, speed, dt, marks):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        marks[i] = 1 if move_buffer_particle(real, ints, i, inflow, speed, dt) else 0
+
+
+@cuda.jit(cache=True)
+def _refill_buffer(real, ints, n, total, inflow, marks, offsets):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        if marks[i] != 0:
+            refill_behind(real, ints, i, total + offsets[i], inflow)
+
+
+@cuda.jit(cache=True)
+def _reflect(real, ints, n):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        reflect_at(real, ints, i)
+
+
+@cuda.jit(cache=True)
+def _planar_masses(real, ints, n, floor):
+    for i in range(cuda.grid(1), n, cuda.gridsize(1)):
+        planar_mass_at(real, ints, i, floor)
+
+
 def _launch(kernel, count, *args) -> None:
     """kernel over `count` items: a thread each on a GPU, SIMULATOR_THREADS in all under the simulator (which
     runs a Python thread per CUDA thread)."""
@@ -213,15 +304,7 @@ def _on_device(arrays):
 class CudaLoop:
     """The device copy of one run's state, and `advance`, the CPU loop's `advance` (same arguments) on it."""
 
-    def __init__(self, geometry, params):
-        missing = [what for what, present in (
-            ("symmetry planes", geometry.symmetry.axis.size > 0),
-            ("periodic axes", geometry.periodic.axis.size > 0),
-            ("a nozzle inflow", geometry.inflow.active),
-            ("axisymmetric runs", params.axisymmetric)) if present]
-        if missing:
-            raise BackendUnavailable(f"numerics.backend = 'cuda' does not run {', '.join(missing)} yet; use "
-                                     "numerics.backend = 'cpu'")
+    def __init__(self):
         if not cuda.is_available():
             raise BackendUnavailable("numerics.backend = 'cuda' but no CUDA GPU was found (numba-cuda's "
                                      "cuda.is_available() is False); use numerics.backend = 'cpu'")
@@ -229,15 +312,19 @@ class CudaLoop:
 
     def _upload(self, bufs, grid, table, classes, geo) -> None:
         d = {name: cuda.to_device(getattr(bufs, name)) for name in
-             ("real", "ints", "art_stress", "cells", "order", "flags", "sorted_position", "dynamic_before")}
+             ("real", "ints", "art_stress", "cells", "order", "flags", "sorted_position", "dynamic_before",
+              "ghost_source", "ghost_list")}
         d["grid"] = _on_device(grid)
         d["table"], d["classes"] = cuda.to_device(table), cuda.to_device(classes)
-        d["layers"] = _on_device(geo.absorbing)
+        for name in ("absorbing", "symmetry", "periodic", "inflow"):
+            d[name] = _on_device(getattr(geo, name))
         d["counts"] = cuda.device_array(grid.start.size + 1, dtype=np.int64)  # every cell, overflow, discarded
         d["cursor"] = cuda.device_array(grid.start.size + 1, dtype=np.int64)
         d["bounds"] = cuda.device_array(grid.start.size + 2, dtype=np.int64)
         d["real_spare"] = cuda.device_array_like(bufs.real)  # the sort's reorder target (device memory: 2x state)
         d["ints_spare"] = cuda.device_array_like(bufs.ints)
+        d["marks"] = cuda.device_array(bufs.real.shape[1], dtype=np.int64)  # per particle: images or refills
+        d["offsets"] = cuda.device_array(bufs.real.shape[1], dtype=np.int64)
         d["tally"] = cuda.device_array(N_TALLY, dtype=np.int64)
         d["maxima"] = cuda.device_array(4, dtype=np.float64)
         self.device = d
@@ -252,11 +339,73 @@ class CudaLoop:
             d[name].copy_to_host(getattr(bufs, name))
         d["grid"].start.copy_to_host(grid.start)
 
+    # ------------------------------------------------------------------------------- appended particles
+    def _offsets(self, upto, count_of) -> int:
+        """Exclusive prefix sum of count_of(marks) over [0, upto) into d["offsets"] (on the host); the total."""
+        if upto == 0:
+            return 0
+        counts = count_of(self.device["marks"][:upto].copy_to_host())
+        offsets = np.cumsum(counts) - counts
+        self.device["offsets"][:upto].copy_to_device(offsets)
+        return int(counts.sum())
+
+    def _room(self, total, count, flags) -> bool:
+        if total + count > self.device["real"].shape[1]:
+            flags[errors.CAPACITY] = 1
+            return False
+        return True
+
+    def _add_images(self, n, geo, reach, flags) -> int:
+        """engine.boundaries.symmetry.add_symmetry_ghosts then periodic.add_periodic_images, each plane or axis
+        over the particles and the earlier images, placed in the CPU's order (marks, then a prefix sum)."""
+        d = self.device
+        total = n
+        planes, periodic = geo.symmetry, geo.periodic
+        for k in range(planes.axis.size):
+            a, c = int(planes.axis[k]), float(planes.position[k])
+            _launch(_mirror_marks, total, d["real"], d["ints"], total, a, c, reach, d["marks"])
+            count = self._offsets(total, lambda m: m)
+            if not self._room(total, count, flags):
+                return total
+            _launch(_mirror_images, total, d["real"], d["ints"], total, total, k, a, c, d["marks"], d["offsets"],
+                    d["ghost_source"])
+            total += count
+        for k in range(periodic.axis.size):
+            a, lower, upper = int(periodic.axis[k]), float(periodic.lower[k]), float(periodic.upper[k])
+            _launch(_periodic_marks, total, d["real"], d["ints"], total, a, lower, upper, reach, d["marks"])
+            count = self._offsets(total, lambda m: (m & 1) + (m >> 1))
+            if not self._room(total, count, flags):
+                return total
+            _launch(_periodic_images, total, d["real"], d["ints"], total, total, planes.axis.size + k, a,
+                    upper - lower, d["marks"], d["offsets"], d["ghost_source"])
+            total += count
+        return total
+
+    def _inflow(self, n, inflow, dt, time, flags) -> int:
+        """engine.boundaries.inflow.advance_inflow: buffer moved on the device, refills placed in order."""
+        if not inflow.active:
+            return n
+        d = self.device
+        _launch(_move_buffer, n, d["real"], d["ints"], n, d["inflow"], scheduled_speed(inflow.schedule, time), dt,
+                d["marks"])
+        count = self._offsets(n, lambda m: m)
+        if count == 0 or not self._room(n, count, flags):
+            return n
+        _launch(_refill_buffer, n, d["real"], d["ints"], n, n, d["inflow"], d["marks"], d["offsets"])
+        return n + count
+
+    def _refresh(self, geo, count, walls_only) -> None:
+        d = self.device
+        for index in range(geo.symmetry.axis.size + geo.periodic.axis.size):  # corners after their sources
+            _launch(_refresh, count, d["real"], d["ints"], d["ghost_list"], count, index, d["symmetry"],
+                    d["periodic"], walls_only)
+
     # ---------------------------------------------------------------------------------------- neighbours
-    def _sort(self, n, prm) -> int:
+    def _sort(self, n, prm, drop_ghosts) -> int:
         d = self.device
         d["counts"].copy_to_device(np.zeros(d["counts"].size, dtype=np.int64))
-        _launch(_bin, n, d["real"], d["ints"], n, d["grid"], True, prm.outflow, d["flags"], d["cells"], d["counts"])
+        _launch(_bin, n, d["real"], d["ints"], n, d["grid"], drop_ghosts, prm.outflow, d["flags"], d["cells"],
+                d["counts"])
         bounds = np.zeros(d["bounds"].size, dtype=np.int64)
         np.cumsum(d["counts"].copy_to_host(), out=bounds[1:])
         n_cells = d["grid"].start.size - 1
@@ -265,15 +414,26 @@ class CudaLoop:
         d["bounds"].copy_to_device(bounds)
         _launch(_scatter, n, d["cells"], n, d["cursor"], d["order"])
         _launch(_order_bins, bounds.size - 1, d["bounds"], d["order"], bounds.size - 1)
-        kept = int(bounds[n_cells + 1])  # escaped particles stay after every cell; ghosts (none here) dropped
+        kept = int(bounds[n_cells + 1])  # escaped particles stay after every cell, dropped ghosts after them
         for name in ("real", "ints"):  # reordered into the spare buffer, which becomes the state
             _launch(_gather, kept, d[name], d["order"], kept, d[name + "_spare"])
             d[name], d[name + "_spare"] = d[name + "_spare"], d[name]
         return kept
 
-    def _neighbours(self, n, prm, counters) -> int:
+    def _neighbours(self, n, prm, geo, flags, counters) -> int:
+        """engine.integrate.loop._neighbours on the device."""
         d = self.device
-        n = self._sort(n, prm)
+        if geo.periodic.axis.size > 0:
+            _launch(_wrap, n, d["real"], d["ints"], n, d["periodic"])
+        n = self._sort(n, prm, True)
+        counters[loop.GHOSTS] = 0
+        if geo.symmetry.axis.size > 0 or geo.periodic.axis.size > 0:
+            owned = n
+            n = self._add_images(n, geo, prm.search_radius, flags)
+            n = self._sort(n, prm, False)
+            _launch(_invert_order, n, d["order"], n, d["cells"])
+            _launch(_list_ghosts, n - owned, owned, n, d["ghost_source"], d["cells"], d["ghost_list"])
+            counters[loop.GHOSTS] = n - owned
         _launch(_remember, n, d["real"], d["sorted_position"], n)
         kind = d["ints"][KIND].copy_to_host()[:n]
         before = np.zeros(n + 1, dtype=np.int64)
@@ -282,12 +442,21 @@ class CudaLoop:
         counters[loop.SORTS] += 1
         return n
 
-    def _evaluate(self, n, resort, table, prm, counters) -> int:
+    def _evaluate(self, n, resort, prm, geo, flags, counters) -> int:
+        """engine.integrate.loop._evaluate on the device."""
         d = self.device
+        ghosts = int(counters[loop.GHOSTS])
         if resort:
-            n = self._neighbours(n, prm, counters)
+            n = self._neighbours(n, prm, geo, flags, counters)
+            ghosts = int(counters[loop.GHOSTS])
+        elif ghosts > 0:
+            self._refresh(geo, ghosts, False)
+        if prm.axisymmetric:
+            _launch(_planar_masses, n, d["real"], d["ints"], n, prm.axis_floor)
         _launch(_update_pressure, n, d["real"], d["ints"], n, d["table"], d["art_stress"], prm.ambient_pressure)
         _launch(_walls, n, d["real"], d["ints"], n, d["grid"], d["table"], prm, self.any_solid, d["dynamic_before"])
+        if ghosts > 0:
+            self._refresh(geo, ghosts, True)
         _launch(_rates, n, d["real"], d["ints"], n, d["grid"], d["table"], d["classes"], d["art_stress"], prm,
                 d["tally"])
         return n
@@ -313,31 +482,35 @@ class CudaLoop:
         prm = _on_device(prm)
         n = int(counters[loop.COUNT])
         reset = np.zeros(N_TALLY, dtype=np.int64)
+        flags = bufs.flags
         if start:
             self._upload(bufs, grid, table, classes, geo)
-            d = self.device
-            d["tally"].copy_to_device(reset)
-            n = self._evaluate(n, True, table, prm, counters)
-            clock[loop.DT], counters[loop.BINDING], _ = self._stable_dt(n, prm, bufs.flags)
+            self.device["tally"].copy_to_device(reset)
+            n = self._evaluate(n, True, prm, geo, flags, counters)
+            clock[loop.DT], counters[loop.BINDING], _ = self._stable_dt(n, prm, flags)
             self._sample(n, bufs, grid, table, prm, geo, clock, counters, diag)
         d = self.device
         layers = geo.absorbing.axis.size > 0
         for _ in range(max_steps):
-            if clock[loop.T] >= t_stop * (1.0 - 1e-12) or bufs.flags.any():
+            if clock[loop.T] >= t_stop * (1.0 - 1e-12) or flags.any():
                 break
             dt = min(clock[loop.DT], t_stop - clock[loop.T])
             d["tally"].copy_to_device(reset)
             _launch(_kick_drift, n, d["real"], d["ints"], n, dt)
+            n_before = n
+            n = self._inflow(n, geo.inflow, dt, clock[loop.T], flags)
+            if prm.axisymmetric:
+                _launch(_reflect, n, d["real"], d["ints"], n)
             _launch(_moved, n, d["real"], d["sorted_position"], n, 0.5 * prm.skin, d["tally"])
-            resort = d["tally"].copy_to_host()[BEYOND] > 0
-            n = self._evaluate(n, resort, table, prm, counters)
+            resort = n != n_before or d["tally"].copy_to_host()[BEYOND] > 0
+            n = self._evaluate(n, resort, prm, geo, flags, counters)
             _launch(_kick, n, d["real"], d["ints"], n, dt)
             if layers:
-                _launch(_damp, n, d["real"], d["ints"], n, d["table"], d["layers"], dt)
+                _launch(_damp, n, d["real"], d["ints"], n, d["table"], d["absorbing"], dt)
             clock[loop.T] += dt
-            _launch(_update_material, n, d["real"], d["ints"], n, d["table"], d["layers"], clock[loop.T], dt,
+            _launch(_update_material, n, d["real"], d["ints"], n, d["table"], d["absorbing"], clock[loop.T], dt,
                     d["tally"])
-            new_dt, limit, tally = self._stable_dt(n, prm, bufs.flags)
+            new_dt, limit, tally = self._stable_dt(n, prm, flags)
             counters[loop.STEPS] += 1
             counters[loop.PAIRS] += tally[PAIRS]
             clock[loop.DT] = new_dt
@@ -346,5 +519,5 @@ class CudaLoop:
                 self._sample(n, bufs, grid, table, prm, geo, clock, counters, diag)
                 clock[loop.NEXT_SAMPLE] += sample_interval
         counters[loop.COUNT] = n
-        if bufs.flags.any():  # the caller raises them and keeps the host's state: the state of that step
+        if flags.any():  # the caller raises them and keeps the host's state: the state of that step
             self.to_host(bufs, grid)

@@ -39,7 +39,7 @@ class Simulation:
         if spec.numerics.backend == "cuda":
             from engine.integrate.cuda_loop import CudaLoop
 
-            self._device = CudaLoop(state.geometry, state.params)
+            self._device = CudaLoop()
         self._advance = loop.advance if self._device is None else self._device.advance
 
     # ------------------------------------------------------------------ state

@@ -173,10 +173,9 @@ class Numerics(Frozen):
                                 "(about 2 pi over the slowest period damps it critically); 0 is off.")
     backend: Literal["cpu", "cuda"] = Field("cpu", description="Where the time loop runs: 'cpu' (Numba, "
                                             "parallel over NUMBA_NUM_THREADS) or 'cuda' (an NVIDIA GPU through "
-                                            "numba-cuda, `pip install 'jetsph[cuda]'`; water and solids with walls, "
-                                            "absorbing layers and probes; symmetry planes, periodic axes, the nozzle "
-                                            "inflow and axisymmetric runs are CPU-only so far). A run asking for "
-                                            "'cuda' where no GPU is found stops with that error.",
+                                            "numba-cuda, `pip install 'jetsph[cuda]'`; every model and boundary the "
+                                            "CPU loop has). A run asking for 'cuda' where no GPU is found stops "
+                                            "with that error.",
                                             json_schema_extra=ADVANCED)
 
 

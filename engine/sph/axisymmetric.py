@@ -52,9 +52,15 @@ def planar_masses_pointwise(real, ints, n, floor):
     """mu = m / (2 pi max(|x|, floor)) [kg/m] of every dynamic and nozzle particle, ghosts included (a mirror
     ghost at -r is its source's ring)."""
     for i in prange(n):
-        kind = ints[KIND, i]
-        if kind == DYNAMIC or kind == INFLOW:
-            real[PLANAR_MASS, i] = real[MASS, i] / (2.0 * math.pi * max(abs(real[POS, i]), floor))
+        planar_mass_at(real, ints, i, floor)
+
+
+@inline
+def planar_mass_at(real, ints, i, floor):
+    """planar_masses_pointwise of particle i."""
+    kind = ints[KIND, i]
+    if kind == DYNAMIC or kind == INFLOW:
+        real[PLANAR_MASS, i] = real[MASS, i] / (2.0 * math.pi * max(abs(real[POS, i]), floor))
 
 
 @parallel_kernel
@@ -62,9 +68,15 @@ def reflect_at_axis(real, ints, n):
     """A dynamic particle that drifted across the axis (x < 0) is put back at -x with its v_r reversed: the
     mirror's specular reflection (a ring cannot have a negative radius)."""
     for i in prange(n):
-        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0 and real[POS, i] < 0.0:
-            real[POS, i] = -real[POS, i]
-            real[VEL, i] = -real[VEL, i]
+        reflect_at(real, ints, i)
+
+
+@inline
+def reflect_at(real, ints, i):
+    """reflect_at_axis of particle i."""
+    if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0 and real[POS, i] < 0.0:
+        real[POS, i] = -real[POS, i]
+        real[VEL, i] = -real[VEL, i]
 
 
 @inline

@@ -3,10 +3,13 @@ once on the CPU and once on numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1), eac
 (engine._jit compiles the engine for one of them per process).
 
     python3 tests/physics/backend_run.py EXAMPLE STEPS OUT.npz [override ...]
+
+EXAMPLE: a shipped example's name, or a spec file's path.
 """
 from __future__ import annotations
 
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -20,7 +23,8 @@ FIELDS = ("position", "velocity", "density", "pressure", "deviatoric_stress", "p
 
 
 def main(example: str, steps: int, out: str, overrides: list[str]) -> None:
-    sim = Simulation(build(load_spec(example_path(example), overrides)))
+    path = Path(example) if example.endswith((".toml", ".json")) else example_path(example)
+    sim = Simulation(build(load_spec(path, overrides)))
     sim.initialise()
     sim.advance_to(1.0, max_steps=steps)
     np.savez(out, time=sim.time, steps=sim.steps, pairs=sim.pairs, sorts=sim.sorts, diag=sim.diag[: 4],

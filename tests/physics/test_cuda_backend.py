@@ -24,10 +24,13 @@ from engine.spec.examples import example_path
 
 RUNNER = Path(__file__).with_name("backend_run.py")
 # Relative to each field's largest magnitude. Both loops sum the same pairs in the same order (the device sort
-# restores the CPU sort's order); what differs is the CPU pair loop's fastmath reassociation. Measured after 40
-# water steps: velocity 1.4e-14, density 2.3e-16, pressure 1.1e-13; after 30 rock steps: velocity 4.0e-14,
-# pressure 6.4e-13, deviatoric stress 9.2e-14 (2026-12-24).
+# restores the CPU sort's order, and appended images and refills take the CPU's slots); what differs is the CPU
+# pair loop's fastmath reassociation. Measured (2026-12-24), largest differences over velocity, pressure and
+# deviatoric stress: dam break 1.1e-13, bar 6.4e-13, waterjet 3.2e-15, axisymmetric 5.0e-15, shot (150 steps)
+# 6.9e-14, periodic 2.5e-14; positions at most 5e-16.
 RELATIVE_TOLERANCE = 1e-9
+_WATERJET = ["particle_spacing=2.5e-4", "rock_width=4e-3", "rock_depth=2e-3", "standoff=7.5e-4",
+             "absorbing_thickness=5e-4"]
 CASES = {
     # 2D dam break at L/dx = 10: 200 water particles and 318 wall particles, the surge under way
     "water_and_walls": ("dam_break_2d", 40, ["particle_spacing=0.0146"]),
@@ -36,6 +39,18 @@ CASES = {
     "rock_with_failure": ("elastic_bar_2d", 30, ["particle_spacing=0.001",
                                                  'materials.rock.failure.criterion="max_principal_stress"',
                                                  "materials.rock.failure.threshold=1.0e6"]),
+    # the waterjet half model at dx = 0.25 mm: the nozzle's buffer releasing and refilling, the symmetry
+    # plane's ghosts, absorbing layers on rock (76 particles growing to 82)
+    "nozzle_symmetry_layers": ("waterjet_2d", 60, _WATERJET),
+    # the same in (r, z) rings: the axis's mirror, the ring masses and terms
+    "axisymmetric": ("waterjet_axisymmetric", 40, _WATERJET),
+    # a steel shot in water on HJC granite (half model, 180 particles; the shot within the contact's reach
+    # from the start): the contact pairs, HJC's crushing and erosion (5 particles failed by step 90)
+    "shot_on_hjc": ("particle_jet_2d", 90, ["particle_spacing=1.5e-4", "nozzle_diameter=1.5e-3",
+                                            "duration=7.5e-6", "shot.diameter=0.9e-3", "rock_width=3e-3",
+                                            "rock_depth=2e-3", "absorbing_thickness=4.5e-4", "standoff=1.5e-4"]),
+    # a water layer sliding over a wall, periodic along x (its images)
+    "periodic": (str(Path(__file__).with_name("periodic_channel.toml")), 40, []),
 }
 
 
@@ -65,10 +80,12 @@ def test_cuda_loop_on_the_simulator_matches_the_cpu_loop(tmp_path, case):
         scale = max(np.abs(cpu[name]).max(), 1e-30)
         assert np.abs(gpu[name] - cpu[name]).max() <= RELATIVE_TOLERANCE * scale, name
     np.testing.assert_allclose(gpu["diag"], cpu["diag"], rtol=1e-9, atol=1e-12, equal_nan=True)
-    # the comparison means something: the state moved, and the rock case failed rock
+    # the comparison means something: the state moved, rock failed where it should, the nozzle refilled
     assert np.abs(cpu["velocity"]).max() > 0.05
-    if case == "rock_with_failure":
+    if case in ("rock_with_failure", "shot_on_hjc"):
         assert 0 < cpu["failed"].sum() < cpu["failed"].size
+    if case == "nozzle_symmetry_layers":
+        assert cpu["kind"].size > 76
 
 
 def _cuda_spec(example: str, *overrides: str):
@@ -83,13 +100,6 @@ def test_cuda_backend_without_a_gpu_is_a_clear_error():
         return
     with pytest.raises(BackendUnavailable, match="no CUDA GPU was found"):
         Simulation(build(_cuda_spec("tiny_tank_2d")))
-
-
-def test_cuda_backend_names_what_it_does_not_run_yet():
-    with pytest.raises(BackendUnavailable, match="symmetry planes, a nozzle inflow"):
-        Simulation(build(_cuda_spec("waterjet_2d")))
-    with pytest.raises(BackendUnavailable, match="axisymmetric runs"):
-        Simulation(build(_cuda_spec("waterjet_axisymmetric")))
 
 
 def test_cli_run_on_the_cuda_backend_without_a_gpu_exits_2(tmp_path):
@@ -117,27 +127,38 @@ def test_cuda_kernels_compile_for_an_h100():
     original = dispatcher.get_current_device
     dispatcher.get_current_device = lambda: _H100()
     try:
-        state = build(load_spec(example_path("dam_break_2d"), ["particle_spacing=0.0146"]))
-        b, grid, prm, layers = state.buffers, state.grid, state.params, state.geometry.absorbing
+        state = build(load_spec(example_path("waterjet_2d"), _WATERJET))  # a nozzle, a plane, layers
+        b, grid, prm, geo = state.buffers, state.grid, state.params, state.geometry
         table = state.materials.table
         classes = np.zeros((table.shape[0], table.shape[0]), dtype=np.int64)
-        tally, maxima, ints64 = np.zeros(cl.N_TALLY, np.int64), np.zeros(4), np.zeros(4, np.int64)
-        n, x = np.int64(10), 1.0e-6
-        calls = {
-            cl._kick_drift: (b.real, b.ints, n, x), cl._kick: (b.real, b.ints, n, x),
-            cl._damp: (b.real, b.ints, n, table, layers, x),
-            cl._update_pressure: (b.real, b.ints, n, table, b.art_stress, x),
-            cl._walls: (b.real, b.ints, n, grid, table, prm, True, b.dynamic_before),
-            cl._rates: (b.real, b.ints, n, grid, table, classes, b.art_stress, prm, tally),
-            cl._update_material: (b.real, b.ints, n, table, layers, x, x, tally),
-            cl._stability: (b.real, b.ints, n, table, maxima, tally),
-            cl._moved: (b.real, b.sorted_position, n, x, tally), cl._remember: (b.real, b.sorted_position, n),
-            cl._bin: (b.real, b.ints, n, grid, True, False, b.flags, b.cells, ints64),
-            cl._scatter: (b.cells, n, ints64, b.order), cl._order_bins: (ints64, b.order, n),
-            cl._gather: (b.real, b.order, n, b.real),
-        }
+        tally, maxima, marks = np.zeros(cl.N_TALLY, np.int64), np.zeros(4), np.zeros(4, np.int64)
+        n, i, x = np.int64(10), np.int64(1), 1.0e-6
+        calls = [
+            (cl._kick_drift, (b.real, b.ints, n, x)), (cl._kick, (b.real, b.ints, n, x)),
+            (cl._damp, (b.real, b.ints, n, table, geo.absorbing, x)),
+            (cl._update_pressure, (b.real, b.ints, n, table, b.art_stress, x)),
+            (cl._walls, (b.real, b.ints, n, grid, table, prm, True, b.dynamic_before)),
+            (cl._rates, (b.real, b.ints, n, grid, table, classes, b.art_stress, prm, tally)),
+            (cl._update_material, (b.real, b.ints, n, table, geo.absorbing, x, x, tally)),
+            (cl._stability, (b.real, b.ints, n, table, maxima, tally)),
+            (cl._moved, (b.real, b.sorted_position, n, x, tally)), (cl._remember, (b.real, b.sorted_position, n)),
+            (cl._bin, (b.real, b.ints, n, grid, True, False, b.flags, b.cells, marks)),
+            (cl._scatter, (b.cells, n, marks, b.order)), (cl._order_bins, (marks, b.order, n)),
+            (cl._gather, (b.real, b.order, n, b.real)), (cl._gather, (b.ints, b.order, n, b.ints)),
+            (cl._wrap, (b.real, b.ints, n, geo.periodic)),
+            (cl._mirror_marks, (b.real, b.ints, n, i, x, x, marks)),
+            (cl._mirror_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
+            (cl._periodic_marks, (b.real, b.ints, n, i, x, x, x, marks)),
+            (cl._periodic_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
+            (cl._invert_order, (b.order, n, b.cells)),
+            (cl._list_ghosts, (n, n, b.ghost_source, b.cells, b.ghost_list)),
+            (cl._refresh, (b.real, b.ints, b.ghost_list, n, i, geo.symmetry, geo.periodic, True)),
+            (cl._move_buffer, (b.real, b.ints, n, geo.inflow, x, x, marks)),
+            (cl._refill_buffer, (b.real, b.ints, n, n, geo.inflow, marks, marks)),
+            (cl._reflect, (b.real, b.ints, n)), (cl._planar_masses, (b.real, b.ints, n, x)),
+        ]
         cuda.config.CUDA_ENABLE_NRT = True
-        for kernel, args in [*calls.items(), (cl._gather, (b.ints, b.order, n, b.ints))]:
+        for kernel, args in calls:
             ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(numba.typeof(a) for a in args), cc=(9, 0))
             assert ".target sm_90" in ptx and ".entry" in ptx, kernel.py_func.__name__
     finally:
