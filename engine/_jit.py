@@ -88,6 +88,13 @@ else:
     prange = numba.prange
 
 
+def cuda_target():
+    """numba-cuda's `cuda` module for the GPU loop (engine.integrate.cuda_loop), imported on first use only."""
+    from numba import cuda
+
+    return cuda
+
+
 def thread_count() -> int:
     """Threads the parallel kernels use (NUMBA_NUM_THREADS)."""
     return numba.get_num_threads()

@@ -92,8 +92,8 @@ def _solid_readouts(mean, out):
     contracted = s[0] ** 2 + s[1] ** 2 + s[2] ** 2 + 2.0 * (s[3] ** 2 + s[4] ** 2 + s[5] ** 2)
     for a in range(3):
         sigma[a, a] -= mean[6]
+    out[5] = sigma[2, 2]  # before symmetric_eigen diagonalises sigma
     symmetric_eigen(sigma, values, vectors)
-    out[5] = sigma[2, 2]
     out[6] = np.sqrt(1.5 * contracted)
     out[7] = values.max()
     out[8] = mean[6]

@@ -15,7 +15,8 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, serial
-from engine.particles.fields import DYNAMIC, GPLANE, INFLOW, KIND, POS, POS0, VEL, copy_particle
+from engine.particles.copy import copy_particle
+from engine.particles.fields import DYNAMIC, GPLANE, INFLOW, KIND, POS, POS0, VEL
 
 
 class Inflow(NamedTuple):

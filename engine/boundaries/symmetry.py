@@ -17,6 +17,7 @@ import numpy as np
 
 from engine import errors
 from engine._jit import inline, serial
+from engine.particles.copy import copy_particle
 from engine.particles.fields import (
     BDISP,
     DISP_GRAD,
@@ -30,7 +31,6 @@ from engine.particles.fields import (
     VEL,
     WALL_NORMAL,
     XSPH,
-    copy_particle,
 )
 
 # shear components (xy, xz, yz -> 3, 4, 5) whose sign flips for a plane normal to x, y, z

@@ -11,8 +11,8 @@ pair sums run in the same order. Samples and outputs copy the state back to the 
 
 Serial steps of the CPU loop (symmetry ghosts, periodic images, the nozzle's refills) are a marking pass, a
 prefix sum of the marks on the host, and a writing pass, so appended particles take the CPU's slots too.
-The solid laws' few scratch matrices (principal stresses, artificial stress) come from the device heap
-(numba-cuda's NRT), which is slow; water allocates nothing.
+Scratch arrays are the kernels' local arrays, passed down: no function of a step allocates, so the kernels
+compile without numba-cuda's device heap (NRT).
 
 Under numba-cuda's simulator (NUMBA_ENABLE_CUDASIM=1) the kernels run as Python on the CPU, and so does the
 rest of the engine (engine._jit): that is how the tests compare this loop with the CPU's.
@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from engine import errors
-from engine._jit import CUDA_SIMULATOR
+from engine._jit import CUDA_SIMULATOR, cuda_target
 from engine.boundaries.absorbing import damp_in_layers
 from engine.boundaries.ghosts import refresh_image
 from engine.boundaries.inflow import move_buffer_particle, refill_behind, scheduled_speed
@@ -42,7 +42,7 @@ from engine.sph.neighbours import moved_from, sort_bin
 from engine.sph.rates import rates_of
 
 try:
-    from numba import cuda
+    cuda = cuda_target()
 except ImportError as exc:  # numba-cuda not installed
     raise BackendUnavailable("numerics.backend = 'cuda' needs numba-cuda: pip install 'jetsph[cuda]' "
                              "(numba-cuda[cu12])") from exc
@@ -51,14 +51,12 @@ THREADS = 128  # threads per block
 SIMULATOR_THREADS = 4
 N_HOURGLASS_SUMS = hourglass.N_SUMS  # module constants: CUDA local arrays need compile-time shapes
 N_PAIR_SUMS = pairs.N_SUMS
-# tally slots (int64): pairs, newly failed, particles beyond the skin, non-finite states, non-positive densities
-PAIRS, NEWLY_FAILED, BEYOND, NOT_FINITE_STATES, NONPOSITIVE_STATES = 0, 1, 2, 3, 4
-N_TALLY = 5
+# tally slots (int64): pairs, particles beyond the skin, non-finite states, non-positive densities
+PAIRS, BEYOND, NOT_FINITE_STATES, NONPOSITIVE_STATES = 0, 1, 2, 3
+N_TALLY = 4
 # maxima slots (float64): c + |v|, |a|, nu, |v|
 SIGNAL, ACCELERATION, VISCOSITY, SPEED = 0, 1, 2, 3
 
-if not CUDA_SIMULATOR:  # the solid laws' scratch matrices (np.empty) need the device heap
-    cuda.config.CUDA_ENABLE_NRT = True
 
 
 # ---------------------------------------------------------------------------------------------- kernels
@@ -86,9 +84,10 @@ def _damp(real, ints, n, table, layers, dt):
 
 @cuda.jit(cache=True)
 def _update_pressure(real, ints, n, table, art_stress, ambient):
+    mats = cuda.local.array((3, 3, 3), np.float64)
     for i in range(cuda.grid(1), n, cuda.gridsize(1)):
         if ints[KIND, i] == DYNAMIC:
-            update_pressure_at(real, ints, i, table, art_stress, ambient)
+            update_pressure_at(real, ints, i, table, art_stress, ambient, mats)
 
 
 @cuda.jit(cache=True)
@@ -121,13 +120,11 @@ def _rates(real, ints, n, grid, table, classes, art_stress, prm, tally):
 
 
 @cuda.jit(cache=True)
-def _update_material(real, ints, n, table, layers, time, dt, tally):
-    newly = 0
+def _update_material(real, ints, n, table, layers, time, dt):
+    mats = cuda.local.array((3, 3, 3), np.float64)
     for i in range(cuda.grid(1), n, cuda.gridsize(1)):
         if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
-            newly += update_material_state_at(real, ints, i, table, layers, time, dt)
-    if newly > 0:
-        cuda.atomic.add(tally, NEWLY_FAILED, newly)
+            update_material_state_at(real, ints, i, table, layers, time, dt, mats)
 
 
 @cuda.jit(cache=True)
@@ -508,8 +505,7 @@ class CudaLoop:
             if layers:
                 _launch(_damp, n, d["real"], d["ints"], n, d["table"], d["absorbing"], dt)
             clock[loop.T] += dt
-            _launch(_update_material, n, d["real"], d["ints"], n, d["table"], d["absorbing"], clock[loop.T], dt,
-                    d["tally"])
+            _launch(_update_material, n, d["real"], d["ints"], n, d["table"], d["absorbing"], clock[loop.T], dt)
             new_dt, limit, tally = self._stable_dt(n, prm, flags)
             counters[loop.STEPS] += 1
             counters[loop.PAIRS] += tally[PAIRS]

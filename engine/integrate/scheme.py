@@ -37,6 +37,7 @@ from engine.particles.fields import (
     VEL_GRAD,
     XSPH,
 )
+from engine.sph.neighbours import BLOCK
 
 
 @parallel_kernel
@@ -49,14 +50,17 @@ def update_pressure_pointwise(real, ints, n, table, art_stress, ambient):
     here too, before the pair loop reads it: the predictor's elastic trial overshoots the cone by 2 G eps_dot dt,
     a spurious viscosity G dt that held a collapsing sand column to a creep (0.07 m/s where grains fall at
     metres per second); the return after the step (engine.materials.update) then takes only the corrector's part."""
-    for i in prange(n):
-        if ints[KIND, i] == DYNAMIC:
-            update_pressure_at(real, ints, i, table, art_stress, ambient)
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        mats = np.empty((3, 3, 3))  # scratch per block, not per particle
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if ints[KIND, i] == DYNAMIC:
+                update_pressure_at(real, ints, i, table, art_stress, ambient, mats)
 
 
 @inline
-def update_pressure_at(real, ints, i, table, art_stress, ambient):
-    """update_pressure_pointwise of dynamic particle i (shared with the CUDA loop, engine.integrate.cuda_loop)."""
+def update_pressure_at(real, ints, i, table, art_stress, ambient, mats):
+    """update_pressure_pointwise of dynamic particle i (shared with the CUDA loop, engine.integrate.cuda_loop);
+    `mats` (3, 3, 3) scratch."""
     row = table[ints[MAT, i]]
     rho = real[RHO, i]
     p, c = dispatch.particle_pressure_and_sound_speed(real, i, row)
@@ -70,11 +74,11 @@ def update_pressure_at(real, ints, i, table, art_stress, ambient):
     real[CSOUND, i] = c
     art_stress[:, i] = 0.0
     if solid and row[ART_STRESS] > 0.0 and not failed:
-        sigma = np.empty((3, 3))
+        sigma = mats[0]
         full_tensor(real[SDEV:SDEV + 6, i], sigma)
         for a in range(3):
             sigma[a, a] -= p - ambient
-        artificial_stress(sigma, rho, row[ART_STRESS], art_stress[:, i])
+        artificial_stress(sigma, rho, row[ART_STRESS], art_stress[:, i], mats[2, 0], mats[1])
 
 
 @parallel_kernel

@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from engine._jit import inline
 from engine.materials import drucker_prager, failure
 from engine.materials.table import (
@@ -91,14 +89,13 @@ def stress_power(s, grad_v):
 
 
 @inline
-def artificial_stress(sigma, density, epsilon, out6):
+def artificial_stress(sigma, density, epsilon, out6, values, vectors):
     """Monaghan (2000) / Gray et al. (2001) tensile-instability stress R [Pa m^3/kg ... per rho^2].
 
     sigma: (3, 3) total stress (tension positive). In the principal frame R_aa = -epsilon sigma_aa / rho^2
-    for tensile sigma_aa, 0 otherwise; rotated back and written as 6 components.
+    for tensile sigma_aa, 0 otherwise; rotated back and written as 6 components. sigma is overwritten;
+    values (3,) and vectors (3, 3) are scratch.
     """
-    values = np.empty(3)
-    vectors = np.empty((3, 3))
     symmetric_eigen(sigma, values, vectors)
     for k in range(6):
         a, b = VOIGT_A[k], VOIGT_B[k]

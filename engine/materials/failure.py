@@ -36,8 +36,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from engine._jit import inline
 from engine.materials import drucker_prager
 from engine.materials.table import DEBRIS_CONE, FAILURE, FAILURE_THRESHOLD, SHEAR
@@ -68,16 +66,14 @@ CRITERIA = {"none": NONE, "critical_strain": CRITICAL_STRAIN, "accumulated_strai
 
 
 @inline
-def effective_principal_stress(real, i):
-    """Largest principal (effective) stress of particle i, of sigma = -P I + s [Pa]."""
-    sigma = np.empty((3, 3))
-    values = np.empty(3)
-    vectors = np.empty((3, 3))
+def effective_principal_stress(real, i, mats):
+    """Largest principal (effective) stress of particle i, of sigma = -P I + s [Pa]; `mats` (3, 3, 3) scratch."""
+    sigma, vectors, values = mats[0], mats[1], mats[2, 0]
     full_tensor(real[SDEV:SDEV + 6, i], sigma)
     for a in range(3):
         sigma[a, a] -= real[PRES, i]
     symmetric_eigen(sigma, values, vectors)
-    return values.max()
+    return max(values[0], values[1], values[2])
 
 
 @inline

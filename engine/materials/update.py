@@ -5,11 +5,14 @@ absorbing layer stands for the far field and stays intact (engine.boundaries.abs
 the particles."""
 from __future__ import annotations
 
+import numpy as np
+
 from engine._jit import inline, parallel_kernel, prange
 from engine.boundaries.absorbing import inside_layer
 from engine.materials import dispatch, failure
 from engine.materials.table import IS_SOLID
 from engine.particles.fields import DYNAMIC, GPLANE, KIND, MAT, PEAK_VM, SEFF
+from engine.sph.neighbours import BLOCK
 
 
 @parallel_kernel
@@ -17,15 +20,18 @@ def update_material_state_pointwise(real, ints, n, table, layers, time, dt):
     """Return map and failure of every dynamic, non-ghost solid (`layers`: the absorbing layers); returns how
     many failed in this call."""
     newly = 0
-    for i in prange(n):
-        if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
-            newly += update_material_state_at(real, ints, i, table, layers, time, dt)
+    for blk in prange((n + BLOCK - 1) // BLOCK):
+        mats = np.empty((3, 3, 3))  # scratch per block, not per particle
+        for i in range(blk * BLOCK, min(n, (blk + 1) * BLOCK)):
+            if ints[KIND, i] == DYNAMIC and ints[GPLANE, i] < 0:
+                newly += update_material_state_at(real, ints, i, table, layers, time, dt, mats)
     return newly
 
 
 @inline
-def update_material_state_at(real, ints, i, table, layers, time, dt):
-    """update_material_state_pointwise of dynamic, non-ghost particle i; 1 when it failed in this call, else 0."""
+def update_material_state_at(real, ints, i, table, layers, time, dt, mats):
+    """update_material_state_pointwise of dynamic, non-ghost particle i; 1 when it failed in this call, else 0.
+    `mats` (3, 3, 3) scratch."""
     mat = ints[MAT, i]
     row = table[mat]
     if row[IS_SOLID] == 0.0:
@@ -37,7 +43,7 @@ def update_material_state_at(real, ints, i, table, layers, time, dt):
     real[PEAK_VM, i] = max(real[PEAK_VM, i], failure.von_mises_stress(real, i))
     if failed:
         return 0
-    real[SEFF, i] = failure.effective_principal_stress(real, i)
+    real[SEFF, i] = failure.effective_principal_stress(real, i, mats)
     if not far_field and failure.reached(row, real, i):
         failure.fail(real, ints, i, time)
         return 1

@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from engine._jit import inline
-
 
 @dataclass(frozen=True)
 class FieldDef:
@@ -179,12 +177,3 @@ WALLCOND = ROW["wall_condition"]
 HELD = ROW["held"]
 GPLANE = ROW["ghost_plane"]
 BODY = ROW["body"]
-
-
-@inline
-def copy_particle(real, ints, src, dst):
-    """Every field of slot src into slot dst (row by row: no temporary, which a GPU would take from its heap)."""
-    for row in range(real.shape[0]):
-        real[row, dst] = real[row, src]
-    for row in range(ints.shape[0]):
-        ints[row, dst] = ints[row, src]

@@ -25,7 +25,7 @@ from engine.boundaries import walls
 from engine.materials import failure
 from engine.materials.elastic import jaumann_rate, stress_power
 from engine.materials.table import DARCY, HOURGLASS, IS_SOLID, POROSITY, RHO0, SHEAR, SOUND
-from engine.materials.tensor import full_tensor
+from engine.materials.tensor import copy_matrix, full_tensor
 from engine.particles.fields import (
     ACC,
     APPLIED_ACC,
@@ -94,13 +94,13 @@ def _hourglass_control(real, i, row, grad_v, moment, hg, mats):
     for a in range(3):
         for b in range(3):
             grad_u[a, b] = hg[hourglass.GRAD_U + 3 * a + b]
-    lower[:, :] = moment
+    copy_matrix(moment, lower)
     velocity_gradient.correct(grad_u, lower, inverse)
     for a in range(3):
         for b in range(3):
             real[DISP_GRAD_NEXT + 3 * a + b, i] = grad_u[a, b]
             grad_u[a, b] = grad_v[a, b]
-    lower[:, :] = moment
+    copy_matrix(moment, lower)
     velocity_gradient.correct(grad_u, lower, inverse)
     for a in range(3):
         for b in range(3):

@@ -139,7 +139,7 @@ def test_cuda_kernels_compile_for_an_h100():
             (cl._update_pressure, (b.real, b.ints, n, table, b.art_stress, x)),
             (cl._walls, (b.real, b.ints, n, grid, table, prm, True, b.dynamic_before)),
             (cl._rates, (b.real, b.ints, n, grid, table, classes, b.art_stress, prm, tally)),
-            (cl._update_material, (b.real, b.ints, n, table, geo.absorbing, x, x, tally)),
+            (cl._update_material, (b.real, b.ints, n, table, geo.absorbing, x, x)),
             (cl._stability, (b.real, b.ints, n, table, maxima, tally)),
             (cl._moved, (b.real, b.sorted_position, n, x, tally)), (cl._remember, (b.real, b.sorted_position, n)),
             (cl._bin, (b.real, b.ints, n, grid, True, False, b.flags, b.cells, marks)),
@@ -157,7 +157,6 @@ def test_cuda_kernels_compile_for_an_h100():
             (cl._refill_buffer, (b.real, b.ints, n, n, geo.inflow, marks, marks)),
             (cl._reflect, (b.real, b.ints, n)), (cl._planar_masses, (b.real, b.ints, n, x)),
         ]
-        cuda.config.CUDA_ENABLE_NRT = True
         for kernel, args in calls:
             ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(numba.typeof(a) for a in args), cc=(9, 0))
             assert ".target sm_90" in ptx and ".entry" in ptx, kernel.py_func.__name__
