@@ -3,8 +3,9 @@
 The steps of the CPU loop (engine.integrate.loop, whose docstring lists them), each a CUDA kernel of one thread
 per particle that calls the CPU loop's own per-particle functions (kick_drift_at, rates_of, extrapolate_wall,
 update_material_state_at, ...): the physics is written once, and numba-cuda compiles those Numba functions for
-the device. The state stays on the device between calls; the host drives the steps and reads two small arrays
-per step (the skin's re-sort trigger, and the maxima that set dt, engine.integrate.timestep.dt_from_maxima).
+the device. The state stays on the device between calls; the host drives the steps and makes four small
+reads per step (the skin's re-sort trigger; the tally, maxima and flags that set dt,
+engine.integrate.timestep.dt_from_maxima).
 The cell sort bins on the device with atomics, takes the bins' prefix sum on the host, scatters with atomics
 and restores each bin's particle order with a pass per bin, so particles end in the CPU sort's order and the
 pair sums run in the same order. Samples and outputs copy the state back to the host.
