@@ -126,7 +126,9 @@ class ParticleJetSpec(ScenarioBase):
         dx, shot = self.particle_spacing, self.shot
         if self.axisymmetric:
             raise ValueError("dimension: 'axisymmetric' is not offered for particle_jet: a stream of shot is not a "
-                             "body of revolution (each ring would be a torus of steel); use 2 or 3")
+                             "body of revolution (each ring would be a torus of steel), and a steel ball moving "
+                             "through water along the axis is unstable in the ring model (README, 'Axisymmetric "
+                             "mode'); use 2 or 3")
         if shot.diameter < MIN_SHOT_CELLS * dx * (1.0 - 1e-9):
             raise ValueError(f"shot.diameter: {shot.diameter} m is under {MIN_SHOT_CELLS} particle spacings; "
                              "refine particle_spacing (a coarser shot is mostly its contact's 2h cushion)")

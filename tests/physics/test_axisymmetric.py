@@ -28,13 +28,16 @@ from engine.particles.fields import DYNAMIC
 from engine.runner import run_scenario
 from engine.scenarios import build
 from engine.spec import load_spec
+from engine.spec.materials import MieGruneisenWater
 from engine.spec.models import (
     AbsorbingLayer,
     BoxBody,
     CustomSpec,
     PeriodicAxis,
     Probe,
+    SphereBody,
     SurfaceLoad,
+    SymmetryPlane,
     Tank,
     WallBox,
 )
@@ -320,3 +323,43 @@ def test_axisymmetric_absorbing_layer_lets_the_pulse_out(pulse, near, far):
           f"reflected {100 * reflected:+.1f} %")
     assert free > 2.0 * control + 0.05  # the free face's reflection is there to be absorbed
     assert abs(reflected) < 0.05
+
+
+# A solid moving through water along the axis (the particle jet's shot, which is why particle_jet does not
+# offer the axisymmetric model): a steel ball (R = 0.5 mm = 5 dx, paper 003 Table 1 steel) at 200 m/s up a
+# still water cylinder (radius 1 mm, Mie-Gruneisen water, paper 003 Table 2). The water it pushes aside and
+# draws behind it moves at most a small multiple of the ball's speed: measured at 1 us, 293 m/s in the 3D
+# quarter model and 333 m/s in the plane (half) model.
+BALL_SPEED = 200.0  # [m/s]
+
+
+def _ball_in_water(dimension):
+    dx, radius = 1.0e-4, 0.5e-3
+    materials = {"steel": preset("steel"), "water": MieGruneisenWater()}
+    if dimension == 3:
+        return CustomSpec(dimension=3, particle_spacing=dx, end_time=1e-6, output_interval=1e-6, gravity=0.0,
+                          materials=materials, symmetry_planes=[SymmetryPlane(axis="x"), SymmetryPlane(axis="y")],
+                          bodies=[SphereBody(material="steel", center=(0.0, 0.0, 0.8e-3), radius=radius,
+                                             velocity=(0.0, 0.0, BALL_SPEED), contact_body=1),
+                                  BoxBody(material="water", lower=(0.0, 0.0, 0.0), upper=(1e-3, 1e-3, 3e-3))])
+    return CustomSpec(dimension=dimension, particle_spacing=dx, end_time=1e-6, output_interval=1e-6, gravity=0.0,
+                      materials=materials,
+                      symmetry_planes=[] if dimension == "axisymmetric" else [SymmetryPlane(axis="x")],
+                      bodies=[SphereBody(material="steel", center=(0.0, 0.8e-3), radius=radius,
+                                         velocity=(0.0, BALL_SPEED), contact_body=1),
+                              BoxBody(material="water", lower=(0.0, 0.0), upper=(1e-3, 3e-3))])
+
+
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24): in rings the water reaches 1,321 m/s by 1 us "
+                   "(and the run stops as `escaped` by 2.5 us), against 293 m/s in the 3D quarter model; the same "
+                   "at 50 m/s and with Tait water. A ball without shear stiffness is stable, and so is the run with "
+                   "the solid's deviatoric stress left out of engine.sph.pairs.fluid_solid: the instability runs "
+                   "through the deviatoric stress the water feels across that pair in rings. Not resolved")
+def test_a_ball_moving_through_water_on_the_axis_stays_stable_in_rings():
+    sim = Simulation(build(_ball_in_water("axisymmetric")))
+    sim.initialise()
+    sim.advance_to(1e-6)
+    water = (sim.field("material_id") == sim.state.materials.id_of("water")) & (sim.field("kind") == DYNAMIC)
+    fastest = float(np.linalg.norm(sim.field("velocity")[water], axis=1).max())
+    print(f"fastest water at 1 us: {fastest:.0f} m/s (ball launched at {BALL_SPEED:g} m/s)")
+    assert fastest < 2.0 * BALL_SPEED
