@@ -17,11 +17,11 @@ Set-up: paper 003 Table 1 steel (E = 210 GPa, nu = 0.3, rho = 7800 kg/m^3), R = 
   approach, stiffer than a sphere's delta^(3/2)), and the penalty contact acts from one spacing apart; the
   ball leaves with restitution 0.85-0.86 (the artificial viscosity of the contact pairs). A resolved Hertz
   contact wants the contact radius several spacings wide, R / dx of 30 or more at these speeds.
-- Axisymmetric (engine.sph.axisymmetric: ball and block as rings about the axis), R = 32 dx (dx = 31 um;
-  a = 7.4 and 9.8 dx; 17,998 rings, about a minute each on 2 cores), in CI: reproduced. Measured
-  (2026-12-24): 50 m/s contact 0.926 of Hertz's span, peak 0.913; 100 m/s 0.947 and 0.977; restitution 0.92
-  and 0.90. At 50 m/s against the resolution (contact, peak): R = 16 dx 0.81, 1.03; 24 dx 0.87, 0.95; 32 dx
-  0.93, 0.91: the contact lengthens towards Hertz's as the lattice ball's facet shrinks.
+- Axisymmetric (engine.sph.axisymmetric: ball and block as rings about the axis), R = 32 dx (dx = 31 um; a =
+  7.4 and 9.8 dx; 17,998 rings, about a minute each on 2 cores; 50 m/s in CI, 100 m/s `long`): reproduced.
+  Measured (2026-12-24): 50 m/s contact 0.926 of Hertz's span, peak 0.913; 100 m/s 0.947 and 0.977;
+  restitution 0.92 and 0.90. At 50 m/s against the resolution (contact, peak): R = 16 dx 0.81, 1.03; 24 dx
+  0.87, 0.95; 32 dx 0.93, 0.91: the contact lengthens towards Hertz's as the lattice ball's facet shrinks.
 No constant was tuned.
 """
 from __future__ import annotations
@@ -123,7 +123,8 @@ def test_an_elastic_ball_on_a_half_space_follows_hertz(speed):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("speed", [50.0, 100.0])
+@pytest.mark.parametrize("speed", [50.0, pytest.param(100.0, marks=pytest.mark.long)])
 def test_an_elastic_ball_on_a_half_space_follows_hertz_in_rings(speed):
-    """The axisymmetric model at R = 32 dx (module docstring): contact span and peak force within 10 %."""
+    """The axisymmetric model at R = 32 dx (module docstring): contact span and peak force within 10 %. The
+    50 m/s case runs in CI, the 100 m/s one with the `long` tests (CI time)."""
     _check(speed, "axisymmetric")
