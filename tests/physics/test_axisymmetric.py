@@ -333,21 +333,20 @@ def test_axisymmetric_absorbing_layer_lets_the_pulse_out(pulse, near, far):
 BALL_SPEED = 200.0  # [m/s]
 
 
-def _ball_in_water(dimension):
-    dx, radius = 1.0e-4, 0.5e-3
-    materials = {"steel": preset("steel"), "water": MieGruneisenWater()}
-    if dimension == 3:
-        return CustomSpec(dimension=3, particle_spacing=dx, end_time=1e-6, output_interval=1e-6, gravity=0.0,
-                          materials=materials, symmetry_planes=[SymmetryPlane(axis="x"), SymmetryPlane(axis="y")],
-                          bodies=[SphereBody(material="steel", center=(0.0, 0.0, 0.8e-3), radius=radius,
-                                             velocity=(0.0, 0.0, BALL_SPEED), contact_body=1),
-                                  BoxBody(material="water", lower=(0.0, 0.0, 0.0), upper=(1e-3, 1e-3, 3e-3))])
-    return CustomSpec(dimension=dimension, particle_spacing=dx, end_time=1e-6, output_interval=1e-6, gravity=0.0,
-                      materials=materials,
-                      symmetry_planes=[] if dimension == "axisymmetric" else [SymmetryPlane(axis="x")],
-                      bodies=[SphereBody(material="steel", center=(0.0, 0.8e-3), radius=radius,
-                                         velocity=(0.0, BALL_SPEED), contact_body=1),
-                              BoxBody(material="water", lower=(0.0, 0.0), upper=(1e-3, 3e-3))])
+def _ball_in_water(dimension) -> CustomSpec:
+    """The ball in the water cylinder: (r, z) rings, the plane (half) model or the 3D quarter model."""
+    three = dimension == 3
+
+    def vec(x: float, z: float) -> tuple:
+        return (x, x, z) if three else (x, z)
+
+    planes = {3: ["x", "y"], 2: ["x"], "axisymmetric": []}[dimension]
+    return CustomSpec(dimension=dimension, particle_spacing=1.0e-4, end_time=1e-6, output_interval=1e-6, gravity=0.0,
+                      materials={"steel": preset("steel"), "water": MieGruneisenWater()},
+                      symmetry_planes=[SymmetryPlane(axis=a) for a in planes],
+                      bodies=[SphereBody(material="steel", center=vec(0.0, 0.8e-3), radius=0.5e-3,
+                                         velocity=vec(0.0, BALL_SPEED), contact_body=1),
+                              BoxBody(material="water", lower=vec(0.0, 0.0), upper=vec(1e-3, 3e-3))])
 
 
 @pytest.mark.xfail(strict=True, reason="measured (2026-12-24): in rings the water reaches 1,321 m/s by 1 us "

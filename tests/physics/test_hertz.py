@@ -65,18 +65,17 @@ def _span(times: np.ndarray, force: np.ndarray) -> float:
 
 
 def _ball_spec(v: float, dimension, end: float) -> CustomSpec:
-    steel, dx = preset("steel"), R / CELLS[dimension]
-    if dimension == "axisymmetric":  # the (r, z) half-plane of rings about the axis
-        return CustomSpec(dimension=dimension, particle_spacing=dx, end_time=end, output_interval=end, gravity=0.0,
-                          materials={"steel": steel},
-                          bodies=[BoxBody(material="steel", lower=(0.0, -HALF), upper=(HALF, 0.0)),
-                                  SphereBody(material="steel", center=(0.0, R), radius=R, velocity=(0.0, -v),
-                                             contact_body=1)])
-    return CustomSpec(dimension=3, particle_spacing=dx, end_time=end, output_interval=end, gravity=0.0,
-                      materials={"steel": steel},
-                      symmetry_planes=[SymmetryPlane(axis="x"), SymmetryPlane(axis="y")],
-                      bodies=[BoxBody(material="steel", lower=(0.0, 0.0, -HALF), upper=(HALF, HALF, 0.0)),
-                              SphereBody(material="steel", center=(0.0, 0.0, R), radius=R, velocity=(0.0, 0.0, -v),
+    """The ball on the block: the 3D quarter model (planes x = 0, y = 0) or the (r, z) rings about the axis."""
+    rings = dimension == "axisymmetric"
+
+    def vec(x: float, z: float) -> tuple:  # (r, z) in rings, (x, y, z) in 3D
+        return (x, z) if rings else (x, x, z)
+
+    return CustomSpec(dimension=dimension, particle_spacing=R / CELLS[dimension], end_time=end, output_interval=end,
+                      gravity=0.0, materials={"steel": preset("steel")},
+                      symmetry_planes=[] if rings else [SymmetryPlane(axis="x"), SymmetryPlane(axis="y")],
+                      bodies=[BoxBody(material="steel", lower=vec(0.0, -HALF), upper=vec(HALF, 0.0)),
+                              SphereBody(material="steel", center=vec(0.0, R), radius=R, velocity=vec(0.0, -v),
                                          contact_body=1)])
 
 
