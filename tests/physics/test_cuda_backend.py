@@ -11,6 +11,8 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from multiprocessing import get_context
 from pathlib import Path
 
 import numpy as np
@@ -56,9 +58,9 @@ CASES = {
 }
 
 
-def _run(tmp_path: Path, case: str, backend: str) -> dict:
+def _run(out_dir: Path, case: str, backend: str) -> dict:
     example, steps, overrides = CASES[case]
-    out = tmp_path / f"{backend}.npz"
+    out = out_dir / f"{case}-{backend}.npz"
     env = dict(os.environ)
     if backend == "cuda":
         env["NUMBA_ENABLE_CUDASIM"] = "1"
@@ -69,10 +71,24 @@ def _run(tmp_path: Path, case: str, backend: str) -> dict:
     return dict(np.load(out))
 
 
+@pytest.fixture(scope="module")
+def runs(request, tmp_path_factory):
+    """The selected cases' two runs each, two processes at a time (a simulator run is single-threaded Python;
+    CI time), started when the first case asks: {(case, backend): future of its saved state}."""
+    selected = sorted({item.callspec.params["case"] for item in request.session.items
+                       if item.originalname == "test_cuda_loop_on_the_simulator_matches_the_cpu_loop"})
+    out_dir = tmp_path_factory.mktemp("backends")
+    pool = ThreadPoolExecutor(max_workers=2)
+    futures = {(case, backend): pool.submit(_run, out_dir, case, backend)
+               for case in selected for backend in ("cpu", "cuda")}
+    yield futures
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_cuda_loop_on_the_simulator_matches_the_cpu_loop(tmp_path, case):
-    cpu, gpu = _run(tmp_path, case, "cpu"), _run(tmp_path, case, "cuda")
+def test_cuda_loop_on_the_simulator_matches_the_cpu_loop(runs, case):
+    cpu, gpu = runs[case, "cpu"].result(), runs[case, "cuda"].result()
     for counter in ("steps", "pairs", "sorts"):
         assert gpu[counter] == cpu[counter], counter
     assert gpu["time"] == pytest.approx(cpu["time"], rel=1e-12)
@@ -112,16 +128,50 @@ def test_cli_run_on_the_cuda_backend_without_a_gpu_exits_2(tmp_path):
     assert "no CUDA GPU was found" in done.stderr
 
 
-@pytest.mark.slow
-def test_cuda_kernels_compile_for_an_h100():
-    """Every kernel of the loop compiles to PTX for sm_90 with the argument types a run gives it (no GPU needed:
-    numba-cuda's compile_ptx; it asks the driver for the current device's compute capability while compiling
-    the helper that raises a shape error, so the test answers sm_90 for it)."""
+def _kernel_calls() -> dict:
+    """{kernel name: (kernel, arguments of the types a run gives it)} for every kernel of the loop."""
+    from engine.integrate import cuda_loop as cl
+
+    state = build(load_spec(example_path("waterjet_2d"), _WATERJET))  # a nozzle, a plane, layers
+    b, grid, prm, geo = state.buffers, state.grid, state.params, state.geometry
+    table = state.materials.table
+    classes = np.zeros((table.shape[0], table.shape[0]), dtype=np.int64)
+    tally, maxima, marks = np.zeros(cl.N_TALLY, np.int64), np.zeros(4), np.zeros(4, np.int64)
+    n, i, x = np.int64(10), np.int64(1), 1.0e-6
+    calls = [
+        (cl._kick_drift, (b.real, b.ints, n, x)), (cl._kick, (b.real, b.ints, n, x)),
+        (cl._damp, (b.real, b.ints, n, table, geo.absorbing, x)),
+        (cl._update_pressure, (b.real, b.ints, n, table, b.art_stress, x)),
+        (cl._walls, (b.real, b.ints, n, grid, table, prm, True, b.dynamic_before)),
+        (cl._rates, (b.real, b.ints, n, grid, table, classes, b.art_stress, prm, tally)),
+        (cl._update_material, (b.real, b.ints, n, table, geo.absorbing, x, x)),
+        (cl._stability, (b.real, b.ints, n, table, maxima, tally)),
+        (cl._moved, (b.real, b.sorted_position, n, x, tally)), (cl._remember, (b.real, b.sorted_position, n)),
+        (cl._bin, (b.real, b.ints, n, grid, True, False, b.flags, b.cells, marks)),
+        (cl._scatter, (b.cells, n, marks, b.order)), (cl._order_bins, (marks, b.order, n)),
+        (cl._gather, (b.real, b.order, n, b.real)), (cl._gather, (b.ints, b.order, n, b.ints)),
+        (cl._wrap, (b.real, b.ints, n, geo.periodic)),
+        (cl._mirror_marks, (b.real, b.ints, n, i, x, x, marks)),
+        (cl._mirror_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
+        (cl._periodic_marks, (b.real, b.ints, n, i, x, x, x, marks)),
+        (cl._periodic_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
+        (cl._invert_order, (b.order, n, b.cells)),
+        (cl._list_ghosts, (n, n, b.ghost_source, b.cells, b.ghost_list)),
+        (cl._refresh, (b.real, b.ints, b.ghost_list, n, i, geo.symmetry, geo.periodic, True)),
+        (cl._move_buffer, (b.real, b.ints, n, geo.inflow, x, x, marks)),
+        (cl._refill_buffer, (b.real, b.ints, n, n, geo.inflow, marks, marks)),
+        (cl._reflect, (b.real, b.ints, n)), (cl._planar_masses, (b.real, b.ints, n, x)),
+    ]
+    return {f"{kernel.py_func.__name__}/{k}": (kernel, args) for k, (kernel, args) in enumerate(calls)}
+
+
+def _compile_for_sm90(pair_loop: bool) -> list[str]:
+    """Compile the pair loop (`pair_loop`) or every other kernel to PTX for sm_90; the names that did not
+    give an sm_90 entry. numba-cuda asks the driver for the current device's compute capability while it
+    compiles the helper that raises a shape error, so the current device answers sm_90 here."""
     import numba
     from numba import cuda
     from numba.cuda import dispatcher
-
-    from engine.integrate import cuda_loop as cl
 
     class _H100:
         compute_capability = (9, 0)
@@ -129,38 +179,22 @@ def test_cuda_kernels_compile_for_an_h100():
     original = dispatcher.get_current_device
     dispatcher.get_current_device = lambda: _H100()
     try:
-        state = build(load_spec(example_path("waterjet_2d"), _WATERJET))  # a nozzle, a plane, layers
-        b, grid, prm, geo = state.buffers, state.grid, state.params, state.geometry
-        table = state.materials.table
-        classes = np.zeros((table.shape[0], table.shape[0]), dtype=np.int64)
-        tally, maxima, marks = np.zeros(cl.N_TALLY, np.int64), np.zeros(4), np.zeros(4, np.int64)
-        n, i, x = np.int64(10), np.int64(1), 1.0e-6
-        calls = [
-            (cl._kick_drift, (b.real, b.ints, n, x)), (cl._kick, (b.real, b.ints, n, x)),
-            (cl._damp, (b.real, b.ints, n, table, geo.absorbing, x)),
-            (cl._update_pressure, (b.real, b.ints, n, table, b.art_stress, x)),
-            (cl._walls, (b.real, b.ints, n, grid, table, prm, True, b.dynamic_before)),
-            (cl._rates, (b.real, b.ints, n, grid, table, classes, b.art_stress, prm, tally)),
-            (cl._update_material, (b.real, b.ints, n, table, geo.absorbing, x, x)),
-            (cl._stability, (b.real, b.ints, n, table, maxima, tally)),
-            (cl._moved, (b.real, b.sorted_position, n, x, tally)), (cl._remember, (b.real, b.sorted_position, n)),
-            (cl._bin, (b.real, b.ints, n, grid, True, False, b.flags, b.cells, marks)),
-            (cl._scatter, (b.cells, n, marks, b.order)), (cl._order_bins, (marks, b.order, n)),
-            (cl._gather, (b.real, b.order, n, b.real)), (cl._gather, (b.ints, b.order, n, b.ints)),
-            (cl._wrap, (b.real, b.ints, n, geo.periodic)),
-            (cl._mirror_marks, (b.real, b.ints, n, i, x, x, marks)),
-            (cl._mirror_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
-            (cl._periodic_marks, (b.real, b.ints, n, i, x, x, x, marks)),
-            (cl._periodic_images, (b.real, b.ints, n, n, i, i, x, marks, marks, b.ghost_source)),
-            (cl._invert_order, (b.order, n, b.cells)),
-            (cl._list_ghosts, (n, n, b.ghost_source, b.cells, b.ghost_list)),
-            (cl._refresh, (b.real, b.ints, b.ghost_list, n, i, geo.symmetry, geo.periodic, True)),
-            (cl._move_buffer, (b.real, b.ints, n, geo.inflow, x, x, marks)),
-            (cl._refill_buffer, (b.real, b.ints, n, n, geo.inflow, marks, marks)),
-            (cl._reflect, (b.real, b.ints, n)), (cl._planar_masses, (b.real, b.ints, n, x)),
-        ]
-        for kernel, args in calls:
-            ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(numba.typeof(a) for a in args), cc=(9, 0))
-            assert ".target sm_90" in ptx and ".entry" in ptx, kernel.py_func.__name__
+        wrong = []
+        for name, (kernel, args) in _kernel_calls().items():
+            if name.startswith("_rates/") == pair_loop:
+                ptx, _ = cuda.compile_ptx(kernel.py_func, tuple(numba.typeof(a) for a in args), cc=(9, 0))
+                if ".target sm_90" not in ptx or ".entry" not in ptx:
+                    wrong.append(name)
+        return wrong
     finally:
         dispatcher.get_current_device = original
+
+
+@pytest.mark.slow
+def test_cuda_kernels_compile_for_an_h100():
+    """Every kernel of the loop compiles to PTX for sm_90 with the argument types a run gives it (no GPU needed:
+    numba-cuda's compile_ptx). The pair loop, half the compile time, compiles in a second process (CI time)."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=get_context("spawn")) as pool:
+        pair_loop = pool.submit(_compile_for_sm90, True)
+        assert _compile_for_sm90(False) == []
+        assert pair_loop.result() == []
