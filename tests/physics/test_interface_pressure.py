@@ -98,6 +98,11 @@ def test_normal_stress_is_continuous_across_the_interface(column):
 # the same size drifting at 1 mm/s in a round granite cavity or a hemispherical pit moves at 7e-5 to 7e-4 m/s
 # at 20 us (plane and rings). The rings' ball at 200 m/s (tests/physics/test_axisymmetric.py) and the particle
 # jet's shot in a long flight (the standoff runs, README) meet this instability.
+# Pair forms tried on this test and on the column above (2026-12-24; branch wip/axisymmetric-particle-jet,
+# WIP_NOTES.md), none on main: the water's pressure alone both ways keeps the ball quiet (0.5-3.4 mm/s) but the
+# column's rock rows zig-zag (interface jump +90 %); the solid's normal stress along the pair's line keeps the
+# plane ball quiet (0.6 mm/s), lets the rings' ball grow slowly (87 mm/s at 8 us), holds the column (jump 1.0 %),
+# and moves the round jet's load in rings 10.7 % away from 3D's (tests/physics/test_axisymmetric.py).
 DRIFT = 1.0e-3  # [m/s]
 
 
@@ -105,7 +110,8 @@ DRIFT = 1.0e-3  # [m/s]
                    "(plane, granite) and 27.6 m/s (3D, granite) by 20 us, from a 1 mm/s drift: the water-solid "
                    "interface round a lattice ball is unstable. Not resolved")
 @pytest.mark.parametrize(("dimension", "solid", "duration"),
-                         [("axisymmetric", "steel", 8.0e-6), (2, "granite", 2.0e-5), (3, "granite", 2.0e-5)])
+                         [("axisymmetric", "steel", 8.0e-6), (2, "granite", 2.0e-5),
+                          pytest.param(3, "granite", 2.0e-5, marks=pytest.mark.long)])  # 3D: 30 s, CI time
 def test_a_ball_drifting_through_still_water_stays_quiet(dimension, solid, duration):
     sim = Simulation(build(ball_in_water(dimension, solid, 1.5e-3, DRIFT, duration)))
     sim.initialise()
