@@ -103,6 +103,9 @@ def test_normal_stress_is_continuous_across_the_interface(column):
 # column's rock rows zig-zag (interface jump +90 %); the solid's normal stress along the pair's line keeps the
 # plane ball quiet (0.6 mm/s), lets the rings' ball grow slowly (87 mm/s at 8 us), holds the column (jump 1.0 %),
 # and moves the round jet's load in rings 10.7 % away from 3D's (tests/physics/test_axisymmetric.py).
+# The solid's normal stress along its own outward normal (from its solid neighbours' kernel-gradient sum) holds
+# the column (jump -0.99 %) and keeps the plane ball quiet, lets the rings' ball grow to 1.09 m/s at 8 us, and
+# moves the round jet's 50 MPa zone in rings 12.5 % away from 3D's: the lead, not yet built.
 DRIFT = 1.0e-3  # [m/s]
 
 
