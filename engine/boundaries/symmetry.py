@@ -27,6 +27,7 @@ from engine.particles.fields import (
     POS,
     POS0,
     SDEV,
+    SURFACE_NORMAL,
     VBC,
     VEL,
     WALL_NORMAL,
@@ -64,7 +65,7 @@ def mirror_into(real, ints, src, dst, ghost_index, a, c):
     copy_as_ghost(real, ints, src, dst, ghost_index)
     real[POS + a, dst] = 2.0 * c - real[POS + a, src]
     real[POS0 + a, dst] = 2.0 * c - real[POS0 + a, src]
-    for row in (VEL, VBC, XSPH, WALL_NORMAL, BDISP):
+    for row in (VEL, VBC, XSPH, WALL_NORMAL, BDISP, SURFACE_NORMAL):
         real[row + a, dst] = -real[row + a, src]
     real[SDEV + _FLIP_A[a], dst] = -real[SDEV + _FLIP_A[a], src]
     real[SDEV + _FLIP_B[a], dst] = -real[SDEV + _FLIP_B[a], src]

@@ -33,6 +33,8 @@ from engine.particles.fields import (
     RHO,
     SDEV,
     STRAIN,
+    SURFACE_NORMAL,
+    SURFACE_NORMAL_NEXT,
     VEL,
     VEL_GRAD,
     XSPH,
@@ -104,6 +106,8 @@ def kick_drift_at(real, ints, i, dt):
             real[POS + a, i] += dt * real[VEL + a, i]
     real[DRHO_PREV, i] = real[DRHO, i]
     real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
+    for a in range(3):
+        real[SURFACE_NORMAL + a, i] = real[SURFACE_NORMAL_NEXT + a, i]  # likewise
     for a in range(3):  # H at the new step: dH/dt = (I - H) L (engine.sph.hourglass)
         for b in range(3):
             rate = real[VEL_GRAD + 3 * a + b, i]

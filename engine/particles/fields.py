@@ -80,15 +80,20 @@ FIELDS: tuple[FieldDef, ...] = (
     # wall velocity seen by a neighbour: by water's viscosity at a no-slip wall (-v~, Adami et al. 2012), by a
     # solid at a free-slip wall (the tangential part of v~); engine.boundaries.walls
     FieldDef("boundary_velocity", 3, np.float64, "m/s", False, False),
-    # of a free-slip wall particle facing a solid (engine.boundaries.walls), 0 elsewhere: its unit normal
-    # (towards the solid) and the displacement it shows the solid (the tangential part of the mean u~)
     # of a wall particle in a model with a two-phase soil (engine.boundaries.walls): the pressure and density it shows
     # water, extrapolated from its water neighbours alone (the soil's effective stress is in pressure and
     # deviatoric_stress); elsewhere unused
     FieldDef("wall_water_pressure", 1, np.float64, "Pa", False, False),
     FieldDef("wall_water_density", 1, np.float64, "kg/m^3", False, False),
+    # of a free-slip wall particle facing a solid (engine.boundaries.walls), 0 elsewhere: its unit normal
+    # (towards the solid) and the displacement it shows the solid (the tangential part of the mean u~)
     FieldDef("wall_normal", 3, np.float64, "-", False, False),
     FieldDef("boundary_displacement", 3, np.float64, "m", False, False),
+    # of a solid particle: its outward unit normal -sum_j V_j grad W / |.| over the solid neighbours of its own
+    # body (0 deep inside), read by the water-solid pair (engine.sph.pairs.fluid_solid); the one the pair loop
+    # reads is the one it wrote the step before (_next), copied at the start of each step (no read-write race)
+    FieldDef("surface_normal", 3, np.float64, "-", False),
+    FieldDef("surface_normal_next", 3, np.float64, "-", False),
     FieldDef("material_id", 1, np.int32, "-", True),
     FieldDef("kind", 1, np.int32, "-", True),  # DYNAMIC, WALL, INFLOW or OUTFLOW
     FieldDef("failed", 1, np.int32, "-", True),
@@ -166,6 +171,8 @@ VEL_GRAD = ROW["velocity_gradient"]
 XSPH = ROW["xsph_velocity"]
 VBC = ROW["boundary_velocity"]
 WALL_NORMAL = ROW["wall_normal"]
+SURFACE_NORMAL = ROW["surface_normal"]
+SURFACE_NORMAL_NEXT = ROW["surface_normal_next"]
 WALL_WATER_PRES = ROW["wall_water_pressure"]
 WALL_WATER_RHO = ROW["wall_water_density"]
 BDISP = ROW["boundary_displacement"]

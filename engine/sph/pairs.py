@@ -53,6 +53,8 @@ from engine.particles.fields import (
     PHASE,
     PORE_WATER,
     SDEV,
+    SURFACE_NORMAL,
+    SURFACE_NORMAL_NEXT,
     VBC,
     VEL,
     WALLCOND,
@@ -72,10 +74,11 @@ SOLID_SOLID = 3
 WALL_PAIR = 4  # j a wall particle
 SOLID_CONTACT = 5  # solids of different bodies (field `body`): a steel shot on rock, two shots
 TWO_PHASE = 6  # water in a two-phase solid (either way round): the pore pressure gradient and Darcy's drag
-# sums[] slots of a two-phase solid: pore-water Shepard sums, the solid volume of S_r, and the pore pressure
-# gradient's sums (its raw estimate's two parts and the moment matrix of its water neighbours, row-major)
-PORE_W, PORE_PW, SOLID_W, GRAD_PW, GRAD_W, GRAD_MOMENT = 0, 1, 2, 3, 6, 9
-N_SUMS = 18
+# sums[] slots of a solid: of a two-phase one, pore-water Shepard sums, the solid volume of S_r, and the pore
+# pressure gradient's sums (its raw estimate's two parts and the moment matrix of its water neighbours,
+# row-major); of every one, -sum_j V_j grad W over its own body's neighbours (its outward normal, `fluid_solid`)
+PORE_W, PORE_PW, SOLID_W, GRAD_PW, GRAD_W, GRAD_MOMENT, SURFACE = 0, 1, 2, 3, 6, 9, 18
+N_SUMS = 21
 
 
 def pair_class_matrix(table: np.ndarray) -> np.ndarray:
@@ -222,19 +225,32 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
         az += push * dz
     if porous_i:
         sums[SOLID_W] += kernel_value(r / h, prm.kernel, prm.sigma) * vol_j
+    sums[SURFACE] -= vol_j * gx
+    sums[SURFACE + 1] -= vol_j * gy
+    sums[SURFACE + 2] -= vol_j * gz
     return ax, ay, az, m_j * vdotg, 0.0, 0.5 * m_j * (iso * vdotg - art_work), 0.0, 0.0, 0.0
 
 
 @inline
-def fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij, s_i, rho0_fluid):
-    """Water against a dry solid, either way round: the Colagrossi & Landrini
-    (2003) pair for unequal densities, momentum -sum_j m_j (sigma_i + sigma_j) / (rho_i rho_j) grad W with
-    continuity rho_i sum_j V_j v_ij . grad W. Across rock (2000-2700 kg/m^3) and water the eq. 11-12 pair
-    (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in the water's density
-    rate and pushes harder from the rock side at equal pressure, so a column at rest does not hold a
-    continuous pressure (measured: a +-101 % row-to-row zig-zag in the rock under a water column at rest,
-    tests/physics/test_interface_pressure.py); this pair
-    balances equal stresses at equal volumes.
+def fluid_solid(real, i, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij, rho0_fluid):
+    """Water against a dry solid, either way round: a central pair that carries the normal traction only,
+    momentum -sum_j m_j (p_w + p_s - n.s.n) / (rho_i rho_j) grad W + Pi, with the volume continuity
+    rho_i sum_j V_j v_ij . grad W of Colagrossi & Landrini (2003) for unequal densities. n is the solid
+    particle's outward unit normal (field surface_normal, from its own body's neighbours) and s its deviatoric
+    stress: inviscid water carries no shear, so across the wetted face only sigma_nn = -p_s + n.s.n meets
+    -p_w; the water never reads the solid's shear. With the solid's whole stress across this pair (the form
+    before) a steel ball drifting at 1 mm/s in still water set the water moving at 64 m/s within 8 us in rings
+    (37 m/s by 20 us in the plane model, 28 m/s in 3D), and a 200 m/s ball in water blew up; with this one
+    the plane model stays quiet (0.6 mm/s), rings reach 1.09 m/s and 3D 10 m/s (tests/physics/
+    test_interface_pressure.py). The traction's work on the pair's relative motion is not matched in the
+    solid's strain rate, as the whole stress's was not: that adjoint (n n V_j v_ji . grad W, or its normal part
+    n n V_j (n . v_ji) (n . grad W)) keeps every drift quiet but reads the water's own strain across the face
+    as the rock's (measured: the round jet's 96 MPa zone in rings 0.43 -> 0.63 mm^3, and with the normal part
+    its surface radius 0.66 -> 1.31 mm in 3D; tests/physics/test_axisymmetric.py), so it is left out and the
+    pair's energy rate is its pressure and viscous work. Across rock (2000-2700 kg/m^3) and water the eq. 11-12
+    pair (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in the water's
+    density rate and pushes harder from the rock side at equal pressure (measured: a +-101 % row-to-row
+    zig-zag in the rock under a water column at rest); the volume form balances equal stresses at equal volumes.
     Below its reference density rho0_fluid the water's pressure is already floored at cavitation, so the
     particle is partly void: in the force and in the solid's continuity it counts with rho0 (its own
     continuity keeps its density). Its real density there, down to 0.06 kg/m^3 in water squeezed out from
@@ -244,17 +260,30 @@ def fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg
         rho_j = max(rho_j, rho0_fluid)  # cavitated water: a void beside liquid at rho0 (see above)
     else:
         rho_i = max(rho_i, rho0_fluid)
-    iso = (p_i + p_j) / (rho_i * rho_j) + pi_ij
-    if solid_i:
-        scale = rho_i / rho_j  # s_i / rho_i^2 given: s_i / (rho_i rho_j)
-        ax, ay, az = _force(m_j, iso, scale * s_i[0], scale * s_i[1], scale * s_i[2], scale * s_i[3],
-                            scale * s_i[4], scale * s_i[5], gx, gy, gz)
-    else:
-        inv_j = 1.0 / (rho_i * rho_j)
-        ax, ay, az = _force(m_j, iso, inv_j * real[SDEV, j], inv_j * real[SDEV + 1, j], inv_j * real[SDEV + 2, j],
-                            inv_j * real[SDEV + 3, j], inv_j * real[SDEV + 4, j], inv_j * real[SDEV + 5, j],
-                            gx, gy, gz)
-    return ax, ay, az, continuity, 0.0, 0.5 * m_j * iso * vdotg, 0.0, 0.0, 0.0
+    pressure = (p_i + p_j) / (rho_i * rho_j) + pi_ij
+    iso = pressure - _normal_deviator(real, i if solid_i else j) / (rho_i * rho_j)
+    return (-m_j * iso * gx, -m_j * iso * gy, -m_j * iso * gz, continuity, 0.0, 0.5 * m_j * pressure * vdotg, 0.0,
+            0.0, 0.0)
+
+
+@inline
+def _normal_deviator(real, k):
+    """n . s . n of solid particle k: its deviatoric stress [Pa] along its surface normal."""
+    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    return (n0 * n0 * real[SDEV, k] + n1 * n1 * real[SDEV + 1, k] + n2 * n2 * real[SDEV + 2, k]
+            + 2.0 * (n0 * n1 * real[SDEV + 3, k] + n0 * n2 * real[SDEV + 4, k] + n1 * n2 * real[SDEV + 5, k]))
+
+
+@inline
+def store_surface_normal(real, i, sums, h):
+    """Write solid i's outward unit normal from its SURFACE sum (`solid_solid`) to row surface_normal_next; 0
+    where the sum is below 1 % of 1 / h (deep inside, where it cancels to round-off)."""
+    cx, cy, cz = sums[SURFACE], sums[SURFACE + 1], sums[SURFACE + 2]
+    norm = math.sqrt(cx * cx + cy * cy + cz * cz)
+    scale = 1.0 / norm if norm * h > 0.01 else 0.0
+    real[SURFACE_NORMAL_NEXT, i] = scale * cx
+    real[SURFACE_NORMAL_NEXT + 1, i] = scale * cy
+    real[SURFACE_NORMAL_NEXT + 2, i] = scale * cz
 
 
 @inline

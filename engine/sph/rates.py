@@ -201,8 +201,8 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
                                         gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
             else:
                 wetted = True
-                share = pairs.fluid_solid(real, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij,
-                                          s_i, row_i[RHO0] if not solid_i else row_j[RHO0])
+                share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij,
+                                          row_i[RHO0] if not solid_i else row_j[RHO0])
             ax += share[0]
             ay += share[1]
             az += share[2]
@@ -223,6 +223,7 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
     real[XSPH + 1, i] = prm.xsph_epsilon * sy
     real[XSPH + 2, i] = prm.xsph_epsilon * sz
     if solid_i:
+        pairs.store_surface_normal(real, i, sums, h)
         pore_w = sums[pairs.PORE_W]
         real[PPORE, i] = sums[pairs.PORE_PW] / pore_w if pore_w > 0.0 else 0.0
         real[SATDEG, i] = min(pore_w / sums[pairs.SOLID_W], 1.0) if porous_i else 0.0

@@ -8,11 +8,12 @@ period T = 4 H_w / c_w) is damped by artificial viscosity and the field is the m
 Water and rock pairs use the Colagrossi & Landrini (2003) volume form (engine.sph.pairs.fluid_solid).
 Tolerances: every water row (but the top 2.6 dx, the free surface's one-sided kernel) within the issue's
 2 % of hydrostatic; the two sides' linear fits meet at the interface within 2 %; every rock row within
-10 %. Measured: water rows within 0.51 %, interface jump -1.3 %, rock rows within 4.8 % (an odd-even
-residual at its top rows). The mass form of eq. 11-12 across the density ratio 2 (the pair before):
-water rows off by 5.6 % next to the rock and a row-to-row zig-zag of +-101 % in the rock: it fails.
-A flat interface on the lattice's rows holds; a ball's staircase surface in still water does not (the strict
-xfail at the end).
+10 %. Measured with the pair's normal traction form (engine.sph.pairs.fluid_solid: the solid's normal stress
+along its outward normal): interface jump -0.99 %, rock rows within 4.7 %; with the solid's whole stress across
+it (the form before) -1.3 % and 4.8 %, water rows within 0.51 %. The mass form of eq. 11-12 across the density
+ratio 2 (before that): water rows off by 5.6 % next to the rock and a row-to-row zig-zag of +-101 % in the rock:
+it fails. A flat interface on the lattice's rows holds; a ball's staircase surface drifting in still water stays
+quiet in the plane and 3D models and not in rings (the strict xfail at the end).
 """
 from __future__ import annotations
 
@@ -90,31 +91,33 @@ def test_normal_stress_is_continuous_across_the_interface(column):
 # A solid ball drifting slowly through still water (the interface of a particle jet's shot, where a lattice
 # surface is a convex staircase): a ball R = 0.5 mm = 5 dx at 1 mm/s along z in a water
 # cylinder (tests/physics/ball_in_water.py), in rings, the half plane model and the 3D
-# quarter model. The water it disturbs should move at about the ball's speed; a linear instability of the
-# interface grows from that 1 mm/s instead. Measured (2026-12-24): in rings a steel ball drives the water to
-# 63.6 m/s by 8 us; a granite ball to 36.7 m/s by 20 us in the plane model and 27.6 m/s in 3D. A steel ball
-# grows slowly in the plane model (3.6 mm/s at 20 us) and not in 3D (0.9 mm/s). At rest (no seed) nothing moves,
-# to round-off. The water moving instead of the ball grows alike. The concave case stays quiet: a water drop of
-# the same size drifting at 1 mm/s in a round granite cavity or a hemispherical pit moves at 7e-5 to 7e-4 m/s
-# at 20 us (plane and rings). The rings' ball at 200 m/s (tests/physics/test_axisymmetric.py) and the particle
-# jet's shot in a long flight (the standoff runs, README) meet this instability.
-# Pair forms tried on this test and on the column above (2026-12-24; branch wip/axisymmetric-particle-jet,
-# WIP_NOTES.md), none on main: the water's pressure alone both ways keeps the ball quiet (0.5-3.4 mm/s) but the
-# column's rock rows zig-zag (interface jump +90 %); the solid's normal stress along the pair's line keeps the
-# plane ball quiet (0.6 mm/s), lets the rings' ball grow slowly (87 mm/s at 8 us), holds the column (jump 1.0 %),
-# and moves the round jet's load in rings 10.7 % away from 3D's (tests/physics/test_axisymmetric.py).
-# The solid's normal stress along its own outward normal (from its solid neighbours' kernel-gradient sum) holds
-# the column (jump -0.99 %) and keeps the plane ball quiet, lets the rings' ball grow to 1.09 m/s at 8 us, and
-# moves the round jet's 50 MPa zone in rings 12.5 % away from 3D's: the lead, not yet built.
+# quarter model. The water it disturbs should move at about the ball's speed, not ten times it.
+# With the solid's whole stress across the water-solid pair (the form before, engine.sph.pairs.fluid_solid) a
+# linear instability grew from the 1 mm/s instead (measured 2026-12-24): a steel ball drove the water to
+# 63.6 m/s by 8 us in rings; a granite ball to 36.7 m/s by 20 us in the plane model and 27.6 m/s in 3D.
+# Pair forms tried on this test and on the column above (2026-12-24): the water's pressure alone both ways
+# keeps the ball quiet (0.5-3.4 mm/s) but the column's rock rows zig-zag (interface jump +90 %); pressures
+# only, -(p_s + p_w), hold the column to +3.6 % (rock rows 12.7 %: fails); the solid's normal stress along
+# the pair's line holds the column (1.0 %) but moves the round jet's load in rings 10.7 % away from 3D's. The
+# pair now carries the solid's normal stress along its own outward normal, n . s . n: the column holds (jump
+# -0.99 %, rock rows within 4.7 %), the plane ball stays quiet (0.6 mm/s at 20 us), and the others still grow,
+# more slowly: the rings' steel ball 1.09 m/s at 8 us, about x3.5 per us from 4 us on (water just below the
+# ball on the axis and at its upper shoulder; the ball's own surface at r = 0.45 mm moves with it), the 3D
+# granite ball 10.1 m/s at 20 us. With the traction's adjoint in the solid's strain rate every case is quiet
+# (rings 0.14 mm/s, plane 0.60, 3D 0.54; its normal part only: rings 21 mm/s), but it loads the rock with the
+# water's strain (engine.sph.pairs.fluid_solid), so it is not built.
 DRIFT = 1.0e-3  # [m/s]
 
 
-@pytest.mark.xfail(strict=True, reason="measured (2026-12-24): water at 63.6 m/s by 8 us (rings, steel), 36.7 m/s "
-                   "(plane, granite) and 27.6 m/s (3D, granite) by 20 us, from a 1 mm/s drift: the water-solid "
-                   "interface round a lattice ball is unstable. Not resolved")
 @pytest.mark.parametrize(("dimension", "solid", "duration"),
-                         [("axisymmetric", "steel", 8.0e-6), (2, "granite", 2.0e-5),
-                          pytest.param(3, "granite", 2.0e-5, marks=pytest.mark.long)])  # 3D: 30 s, CI time
+                         [pytest.param("axisymmetric", "steel", 8.0e-6, marks=pytest.mark.xfail(
+                             strict=True, reason="measured (2026-12-24): water at 1.09 m/s by 8 us from a 1 mm/s "
+                             "drift, growing about x3.5 per us; in rings the interface round a lattice ball is "
+                             "still unstable (63.6 m/s with the pair before). Not resolved")),
+                          (2, "granite", 2.0e-5),
+                          pytest.param(3, "granite", 2.0e-5, marks=[pytest.mark.long, pytest.mark.xfail(  # 20 s
+                              strict=True, reason="measured (2026-12-24): water at 10.1 m/s by 20 us from a 1 mm/s "
+                              "drift (27.6 m/s with the pair before). Not resolved")])])
 def test_a_ball_drifting_through_still_water_stays_quiet(dimension, solid, duration):
     sim = Simulation(build(ball_in_water(dimension, solid, 1.5e-3, DRIFT, duration)))
     sim.initialise()
