@@ -13,7 +13,7 @@ along its outward normal): interface jump -0.99 %, rock rows within 4.7 %; with 
 it (the form before) -1.3 % and 4.8 %, water rows within 0.51 %. The mass form of eq. 11-12 across the density
 ratio 2 (before that): water rows off by 5.6 % next to the rock and a row-to-row zig-zag of +-101 % in the rock:
 it fails. A flat interface on the lattice's rows holds; a ball's staircase surface drifting in still water stays
-quiet in the plane and 3D models and not in rings (the strict xfail at the end).
+quiet in the plane model, not in rings or 3D (the strict xfails at the end).
 """
 from __future__ import annotations
 
