@@ -99,15 +99,14 @@ def kick_drift_at(real, ints, i, dt):
     moves = ints[HELD, i] == 0  # a held particle keeps its velocity: a clamp at rest, a driven punch moving
     for a in range(3):
         real[ACC_PREV + a, i] = real[ACC + a, i]
+        real[SURFACE_NORMAL + a, i] = real[SURFACE_NORMAL_NEXT + a, i]  # what this step's pair loop reads
         if moves:
             real[POS + a, i] += dt * (real[VEL + a, i] + 0.5 * dt * real[ACC + a, i] + real[XSPH + a, i])
             real[VEL + a, i] += dt * real[ACC + a, i]
         else:
             real[POS + a, i] += dt * real[VEL + a, i]
     real[DRHO_PREV, i] = real[DRHO, i]
-    real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # what this step's pair loop reads
-    for a in range(3):
-        real[SURFACE_NORMAL + a, i] = real[SURFACE_NORMAL_NEXT + a, i]  # likewise
+    real[COMPRESSION, i] = real[COMPRESSION_NEXT, i]  # likewise
     for a in range(3):  # H at the new step: dH/dt = (I - H) L (engine.sph.hourglass)
         for b in range(3):
             rate = real[VEL_GRAD + 3 * a + b, i]
