@@ -232,30 +232,39 @@ def solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz
 
 
 @inline
-def fluid_solid(real, i, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij, rho0_fluid):
+def fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij, rho0_fluid):
     """Water against a dry solid, either way round: a central pair that carries the normal traction only,
-    momentum -sum_j m_j (p_w + p_s - n.s.n) / (rho_i rho_j) grad W + Pi, with the volume continuity
-    rho_i sum_j V_j v_ij . grad W of Colagrossi & Landrini (2003) for unequal densities. n is the solid
-    particle's outward unit normal (field surface_normal, from its own body's neighbours) and s its deviatoric
-    stress: inviscid water carries no shear, so across the wetted face only sigma_nn = -p_s + n.s.n meets
-    -p_w; the water never reads the solid's shear. With the solid's whole stress across this pair (the form
-    before) a steel ball drifting at 1 mm/s in still water set the water moving at 64 m/s within 8 us in rings
-    (37 m/s by 20 us in the plane model, 28 m/s in 3D), and a 200 m/s ball in water blew up; with this one
-    the plane model stays quiet (0.6 mm/s), rings reach 1.09 m/s and 3D 10 m/s (tests/physics/
-    test_interface_pressure.py). The traction's work on the pair's relative motion is not matched in the
-    solid's strain rate, as the whole stress's was not: that adjoint (n n V_j v_ji . grad W, or its normal part
-    n n V_j (n . v_ji) (n . grad W)) keeps every drift quiet but reads the water's own strain across the face
-    as the rock's (measured: the round jet's 96 MPa zone in rings 0.43 -> 0.63 mm^3, and with the normal part
-    its surface radius 0.66 -> 1.31 mm in 3D; tests/physics/test_axisymmetric.py), so it is left out and the
-    pair's energy rate is its pressure and viscous work. Across rock (2000-2700 kg/m^3) and water the eq. 11-12
-    pair (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in the water's
-    density rate and pushes harder from the rock side at equal pressure (measured: a +-101 % row-to-row
-    zig-zag in the rock under a water column at rest); the volume form balances equal stresses at equal volumes.
-    Below its reference density rho0_fluid the water's pressure is already floored at cavitation, so the
-    particle is partly void: in the force and in the solid's continuity it counts with rho0 (its own
-    continuity keeps its density). Its real density there, down to 0.06 kg/m^3 in water squeezed out from
-    under a steel shot, made 1 / (rho_i rho_j) blow a particle-jet run up (dt collapse)."""
-    continuity = rho_i * (m_j / max(rho_j, rho0_fluid) if solid_i else m_j / rho_j) * vdotg
+    momentum -sum_j m_j (p_w + p_s - n.s.n) / (rho_i rho_j) (n.grad W) n + Pi, and only the water's continuity,
+    rho_i sum_j V_j (n.v_ij)(n.grad W), the volume form of Colagrossi & Landrini (2003) on the normal parts. n
+    is the solid particle's outward unit normal (field surface_normal, from its own body's neighbours; where it
+    is 0, deep inside, the pair's own line) and s its deviatoric stress: inviscid water carries no shear, so
+    across the wetted face only sigma_nn = -p_s + n.s.n meets -p_w; the water never reads the solid's shear,
+    nor the solid the water's tangential motion; the artificial viscosity Pi damps the normal approach only
+    (engine.sph.pairs.normal_approach). The solid's density rate sums its own body only: with the water's
+    velocity in it, water arriving across a gap compressed the face rows before it touched them (a row-to-row
+    zig-zag of 1.52 / 2.38 / 0.75 / 1.34 times the acoustic load, 245 m/s water on rock in 1D) and a ball
+    drifting at 1 mm/s in still water set the water moving at 2.35 m/s by 8 us in rings and 9 m/s by 20 us in
+    3D; without it they are 1.5 and 1.6 mm/s, and the face row's continuity is one-sided like a free surface's
+    (a water column at rest on rock: the face row 11.7 % under the closed form; tests/physics/
+    test_interface_pressure.py). With the solid's whole stress across this pair (two forms before) the drifting
+    ball's water reached 64 m/s in rings. The traction's work on the pair's relative motion is not matched in
+    the solid's strain rate: that adjoint reads the water's own strain across the face as the rock's (measured:
+    the round jet's 96 MPa zone in rings 0.43 -> 0.63 mm^3; tests/physics/test_axisymmetric.py), so it is left
+    out and the pair's energy rate is its pressure and viscous work. Across rock (2000-2700 kg/m^3) and water
+    the eq. 11-12 pair (m_j v_ij . grad W, sigma / rho^2) counts a rock neighbour's mass 2-2.7 times over in
+    the water's density rate and pushes harder from the rock side at equal pressure (measured: a +-101 %
+    row-to-row zig-zag in the rock under a water column at rest); the volume form balances equal stresses at
+    equal volumes. Below its reference density rho0_fluid the water's pressure is already floored at
+    cavitation, so the particle is partly void: in the force it counts with rho0 (its own continuity keeps its
+    density). Its real density there, down to 0.06 kg/m^3 in water squeezed out from under a steel shot, made
+    1 / (rho_i rho_j) blow a particle-jet run up (dt collapse)."""
+    k = i if solid_i else j
+    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    if n0 != 0.0 or n1 != 0.0 or n2 != 0.0:
+        g_n = n0 * gx + n1 * gy + n2 * gz
+        vdotg += (n0 * vx + n1 * vy + n2 * vz) * g_n - (vx * gx + vy * gy + vz * gz)
+        gx, gy, gz = g_n * n0, g_n * n1, g_n * n2
+    continuity = 0.0 if solid_i else rho_i * m_j / rho_j * vdotg
     if solid_i:
         rho_j = max(rho_j, rho0_fluid)  # cavitated water: a void beside liquid at rho0 (see above)
     else:
@@ -264,6 +273,16 @@ def fluid_solid(real, i, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vd
     iso = pressure - _normal_deviator(real, i if solid_i else j) / (rho_i * rho_j)
     return (-m_j * iso * gx, -m_j * iso * gy, -m_j * iso * gz, continuity, 0.0, 0.5 * m_j * pressure * vdotg, 0.0,
             0.0, 0.0)
+
+
+@inline
+def normal_approach(real, k, vx, vy, vz, dx, dy, dz):
+    """(v_ij . n)(x_ij . n) of a water-solid pair, n solid k's outward unit normal (v_ij . x_ij where k has
+    none): the approach along the wetted face's normal, which the pair's artificial viscosity damps."""
+    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    if n0 == 0.0 and n1 == 0.0 and n2 == 0.0:
+        return vx * dx + vy * dy + vz * dz
+    return (n0 * vx + n1 * vy + n2 * vz) * (n0 * dx + n1 * dy + n2 * dz)
 
 
 @inline

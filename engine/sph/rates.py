@@ -201,8 +201,10 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
                                         gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
             else:
                 wetted = True
-                share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, rho_i, p_i, p_j, rho_j, m_j, vdotg, pi_ij,
-                                          row_i[RHO0] if not solid_i else row_j[RHO0])
+                pi_ij = artificial_viscosity(pairs.normal_approach(real, i if solid_i else j, vx, vy, vz, dx, dy, dz),
+                                             r2, h, row_i, row_j, rho_i, rho_j)
+                share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rho_j, m_j,
+                                          vdotg, pi_ij, row_i[RHO0] if not solid_i else row_j[RHO0])
             ax += share[0]
             ay += share[1]
             az += share[2]

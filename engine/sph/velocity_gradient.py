@@ -13,8 +13,11 @@ Not corrected: a solid particle with a water neighbour (jet or pore water; engin
 stress rate is not the adjoint of the uncorrected force, and against water that mismatch grows: a water
 column at rest on rock (tests/physics/test_interface_pressure.py) went unstable after 12 water-column periods
 (velocities 1e-6 -> 1e3 m/s) with the correction at the wetted face, and holds without it. A wetted face
-therefore still under-reads its strain rate by up to half; a consistent cure is the corrected gradient in
-the momentum equation too (Bonet & Lok 1999), not built.
+therefore still under-reads its strain rate by up to half, and its density rate too, which sums its own body
+only (engine.sph.pairs.fluid_solid). Rescaling the density rate's normal stretch by 1 / (n . L . n) at the
+wetted face alone was measured (2026-12-24): it held a water column's rock rows, but a ball drifting in
+still water went unstable in rings (x30 per 4 us). A consistent cure is the corrected gradient in the
+momentum equation too (Bonet & Lok 1999), not built.
 """
 from __future__ import annotations
 

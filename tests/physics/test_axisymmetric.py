@@ -225,7 +225,11 @@ def peak_stress_zones():
 # 89 / 52 / 31 before; 3D 166 / 149 / 130 / 85 / 55 / 37 against 165 / 164 / 150 / 93 / 56 / 38): the rings read
 # 4-22 % below 3D beyond r = 0.2 mm with either form, and the 0.8-1.0 mm ring now falls below 50 MPa (47 against
 # 55), so the zone loses that ring. The plane model of the same section (a slot jet) reaches 2.2 and 1.2 mm deep
-# on the axis. About 40 s (the 3D run).
+# on the axis (before the change below). With the wetted rock's density rate from its own body and the pair's
+# viscosity and water continuity on the normal approach only (engine.sph.pairs.fluid_solid; measured
+# 2026-12-24): 50 MPa 1.263 / 1.352 mm^3 (-6.6 %), radius 0.500 / 0.529 mm, axis depth 1.20 / 1.30 mm; 96 MPa
+# 0.245 / 0.320 mm^3 (-23 %), radius 0.100 / 0.276 mm, axis depth 0.70 / 0.80 mm: both models' zones are
+# smaller at the surface and deeper on the axis than before, the rings' still below 3D's. About 40 s (3D run).
 
 
 def test_axisymmetric_jet_stresses_the_rock_as_deep_on_the_axis_as_the_3d_quarter_model(peak_stress_zones):
@@ -234,10 +238,9 @@ def test_axisymmetric_jet_stresses_the_rock_as_deep_on_the_axis_as_the_3d_quarte
         assert abs(d_a - d_q) <= 1.0e-4 + 1e-12
 
 
-@pytest.mark.xfail(strict=True, reason="measured (2026-12-24; axisymmetric / 3D): 50 MPa zone 1.533 / 1.752 "
-                   "mm^3 (-12.5 %), surface radius 0.800 / 0.984 mm; 96 MPa 0.434 / 0.508 mm^3 (-14.6 %), 0.600 / "
-                   "0.658 mm: the rings' peak stress is 4-22 % below 3D's beyond r = 0.2 mm (comment above). Not "
-                   "resolved")
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24; axisymmetric / 3D): 50 MPa zone 1.263 / 1.352 "
+                   "mm^3 (-6.6 %), surface radius 0.500 / 0.529 mm; 96 MPa 0.245 / 0.320 mm^3 (-23 %), 0.100 / "
+                   "0.276 mm: the rings' peak stress stays below 3D's off the axis (comment above). Not resolved")
 def test_axisymmetric_jet_loads_the_rock_as_the_3d_quarter_model(peak_stress_zones):
     """The peak-stress zones have the same volume and surface radius within 10 %."""
     for (v_a, r_a, _), (v_q, r_q, _) in zip(*peak_stress_zones):

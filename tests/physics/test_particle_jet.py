@@ -47,7 +47,7 @@ def runs(tmp_path_factory):
 
 
 def test_the_shot_rebounds_from_elastic_rock(runs):
-    """Elastic granite (no failure): the shot hits and rebounds. Measured restitution 0.45 (90 m/s): the
+    """Elastic granite (no failure): the shot hits and rebounds. Measured restitution 0.45 (91 m/s): the
     water following the shot pushes on it and the artificial viscosity takes some of the impact."""
     shots = runs["elastic"]["shots"]
     assert (shots["shots"], shots["impacts"], shots["rebounds"]) == (1, 1, 1)
@@ -65,8 +65,9 @@ def test_crushing_rock_takes_the_rebound(runs):
 
 
 def test_the_shot_breaks_more_rock_than_the_water_alone(runs):
-    """The same jet without its shot breaks less (measured: 423 against 362 broken particles of the 600
-    outside the layers at 10 us; 244 against 154 at 3 us). In this small block most of the breaking is the
+    """The same jet without its shot breaks less (measured 2026-12-24: 450 against 339 broken particles of
+    the 600 outside the layers at 10 us; 423 against 362 before the wetted rock's density rate summed its own
+    body only, and 244 against 154 at 3 us then). In this small block most of the breaking is the
     boundary artefact described in the README ("Scenario particle_jet"), so the test compares the two runs
     and claims no crater size."""
     hjc, water = runs["hjc"], runs["water_only"]
@@ -79,8 +80,9 @@ def test_the_shot_breaks_more_rock_than_the_water_alone(runs):
 def test_confinement_leaves_an_elastic_impact_as_it_was(runs):
     """An elastic rock under 30 MPa of confining pressure answers the shot as it does unconfined (a uniform
     stress superposes on a linear elastic response; engine.boundaries.confinement): the rebound within 5 %
-    (measured restitution 0.462 against 0.448, +2.9 %: the water, whose Mie-Gruneisen law is nonlinear, is
-    1.4 % denser under 30 MPa), and nothing breaks."""
+    (measured restitution 0.455 against 0.454, +0.2 %; +2.9 % before the wetted rock's density rate summed its
+    own body only: the water, whose Mie-Gruneisen law is nonlinear, is 1.4 % denser under 30 MPa), and nothing
+    breaks."""
     free, confined = runs["elastic"]["shots"], runs["elastic_confined"]["shots"]
     assert confined["impacts"] == free["impacts"] == 1
     assert abs(confined["restitution_mean"] / free["restitution_mean"] - 1.0) < 0.05, (confined, free)
@@ -90,7 +92,8 @@ def test_confinement_leaves_an_elastic_impact_as_it_was(runs):
 def test_confinement_hinders_the_breaking(runs):
     """Paper 003 (section 3.2.4, Fig. 7): the breaking volume decreases with the confining pressure. HJC
     granite under 30 MPa (its strength and damage read P* = p / f'c of the absolute pressure) breaks less than
-    unconfined: measured 312 against 424 broken particles (0 / 10 / 30 / 50 MPa: 424 / 346 / 312 / 220).
+    unconfined: measured 276 against 450 broken particles (2026-12-24; before the wetted rock's density rate
+    summed its own body only 312 against 424, and 0 / 10 / 30 / 50 MPa: 424 / 346 / 312 / 220).
     The impact depth is not compared: in this small block both reach the bottom layer (3.0 mm), the boundary
     artefact of the README ("Scenario particle_jet")."""
     free, confined = runs["hjc"], runs["hjc_confined"]
@@ -102,15 +105,17 @@ def test_confinement_hinders_the_breaking(runs):
 def test_a_faster_jet_breaks_more(runs):
     """Paper 003 (section 3.2.1): the breaking volume grows with the particle velocity. The same column (and
     shot) at 100 m/s, a quarter of the kinetic energy, lands 1 us later and has not all arrived by 10 us.
-    Measured at 10 us: 424 broken at 200 m/s against 305 at 100 m/s."""
+    Measured at 10 us: 450 broken at 200 m/s against 330 at 100 m/s (424 against 305 before the wetted rock's
+    density rate summed its own body only)."""
     fast, slow = runs["hjc"], runs["slow"]
     assert slow["broken_particles"] < 0.9 * fast["broken_particles"], (slow["broken_particles"],
                                                                        fast["broken_particles"])
     assert slow["breaking_volume"] < fast["breaking_volume"]
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced (measured at 10 us, broken of 600): shot 0.8 / 1.0 mm "
-                   "472 / 424 (a 1.2 mm shot needs a longer column: 416 in an earlier set-up): in this small block "
+@pytest.mark.xfail(strict=True, reason="not reproduced (measured 2026-12-24 at 10 us, broken of 600): shot 0.8 / "
+                   "1.0 mm 541 / 450 (472 / 424 before the wetted rock's density rate summed its own body "
+                   "only; a 1.2 mm shot needs a longer column: 416 in an earlier set-up): in this small block "
                    "the breaking is boundary-driven (README, 'Scenario particle_jet'), and with a smaller shot "
                    "more of the column is water; no constant tuned. Reproduced in 3D: "
                    "test_a_larger_shot_breaks_more_in_3d")

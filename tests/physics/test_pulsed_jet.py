@@ -46,8 +46,11 @@ def limestone_200(warm_engine, tmp_path_factory):
 
 def test_p_wave_front_travels_at_the_p_wave_speed(granite_100, granite_200):
     # waveform rule (engine.analysis.waves: delays of the vertical acceleration), axis from 1 mm to 5.9 mm;
-    # 3 % is the tolerance. Measured: 4683 m/s at 100 m/s (-1.6 %), 4719 m/s at 200 m/s (-0.8 %), against
-    # 4758 m/s; R^2 1.000 (30 m/s: +0.5 %; limestone at 200 m/s: 3766 vs 3721 m/s, +1.2 %)
+    # 3 % is the tolerance. Measured (2026-12-24): 4901 m/s at 100 m/s (+3.0 %: at the tolerance), 4885 m/s
+    # at 200 m/s (+2.7 %), against 4758 m/s; R^2 1.000 (30 m/s: +3.4 %; limestone at 200 m/s: 3803 vs 3721 m/s,
+    # +2.2 %). Before the wetted rock's density rate summed its own body only: -1.6 / -0.8 % (30 m/s +0.5 %,
+    # limestone +1.2 %). The bulk rock is the same; the face's loading history, whose waveform the delays
+    # follow as it spreads, is not.
     for waves in (granite_100, granite_200):
         c_p = waves["rock_wave_speeds"]["p_wave_m_s"]
         assert waves["axis"]["speed_waveform_m_s"] == pytest.approx(c_p, rel=0.03)
@@ -56,8 +59,8 @@ def test_p_wave_front_travels_at_the_p_wave_speed(granite_100, granite_200):
 
 def test_threshold_rules_run_ahead_and_one_grows_with_the_jet(granite_100, granite_200):
     # The rock's artificial viscosity spreads the compressive front ahead of the wave as it travels, so the
-    # threshold rules read it early at depth: measured peak-fraction +28.1 / +27.7 % and first-motion
-    # 5823 / 6077 m/s (+22 / +28 %) at 100 / 200 m/s. The absolute-level
+    # threshold rules read it early at depth: measured peak-fraction +27.0 / +26.9 % and first-motion
+    # 5725 / 5998 m/s (+20 / +26 %) at 100 / 200 m/s. The absolute-level
     # (first-motion) rule's "speed" also grows with the jet while the waveform rule's does not: the paper's
     # "propagation speed increases with jet velocity" is the rule's, not the rock's (README, Pulsed jet).
     slow, fast = granite_100["axis"], granite_200["axis"]
@@ -68,13 +71,13 @@ def test_threshold_rules_run_ahead_and_one_grows_with_the_jet(granite_100, grani
     assert fast["speed_waveform_m_s"] == pytest.approx(slow["speed_waveform_m_s"], rel=0.01)
 
 
-@pytest.mark.xfail(strict=True, reason="measured with the waveform rule (vertical acceleration), surface line 1-3.9 mm: "
-                   "2248 m/s at 100 m/s and 2241 m/s at 200 m/s against c_R = 2521 m/s (-10.8 / -11.1 %, R^2 0.998); "
-                   "-6.8 % at dx = 0.05 mm, and -4.3 % at dx = 0.025 mm on a smaller block (8 x 6 mm, line 1-2.5 mm; -17.8 % "
-                   "there at 0.1 mm; its axis reads +3.5 %). The surface pulse of a 1 mm "
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24) with the waveform rule (vertical acceleration), surface line "
+                   "1-3.9 mm: 2352 m/s at 100 m/s and 2351 m/s at 200 m/s against c_R = 2521 m/s (-6.7 / -6.7 %, R^2 "
+                   "0.999; -10.8 / -11.1 % before the wetted rock's density rate summed its own body only, and then "
+                   "-6.8 % at dx = 0.05 mm, -4.3 % at dx = 0.025 mm on a smaller block). The surface pulse of a 1 mm "
                    "slug is about 10 dx long, and the model's Rayleigh mode runs -15 % at 10 dx, -4.6 % at 20 dx and "
-                   "-1.3 % at 40 dx (tests/physics/test_elastic_waves.py): SPH dispersion. The peak-time rule gives "
-                   "2485 m/s (-1.4 %, R^2 0.96) at 100 m/s but no front at 200 m/s (R^2 0.05)")
+                   "-1.3 % at 40 dx (tests/physics/test_elastic_waves.py): SPH dispersion. The peak-time rule now "
+                   "reads 5078 / 5111 m/s (R^2 0.999), a P-like front along the surface, not the Rayleigh pulse")
 def test_surface_wave_travels_at_the_rayleigh_speed(granite_100, granite_200):
     for waves in (granite_100, granite_200):
         c_r = waves["rock_wave_speeds"]["rayleigh_m_s"]
@@ -86,8 +89,9 @@ def test_water_hammer_of_the_two_impedances(granite_30, granite_100, granite_200
     # s = 2 for Tait water (engine.scenarios.pulsed_jet.water_hammer): its acoustic limit Z = rho c holds
     # while the water's particle-velocity jump u_p << c0 (at 200 m/s u_p = 179 m/s, and the shock speed is
     # 24 % above c0). 10 %: the tolerance. Measured, against the shock-corrected / acoustic values:
-    # 30 m/s 42.8 MPa vs 41.0 / 39.7 (+4.2 / +7.6 %), 100 m/s 151.4 vs 146.4 / 132.5 (+3.4 / +14 %),
-    # 200 m/s 333.1 vs 319.5 / 264.9 (+4.3 / +26 %). A slug landing from 0.2 mm of flight (slug.standoff) is
+    # 30 m/s 39.3 MPa vs 41.0 / 39.7 (-4.1 / -1.0 %), 100 m/s 139.7 vs 146.4 / 132.5 (-4.6 / +5.4 %),
+    # 200 m/s 306.7 vs 319.5 / 264.9 (-4.0 / +16 %; 2026-12-24; before the wetted rock's density rate summed its
+    # own body only +4.2 / +3.4 / +4.3 % against the shock-corrected values). A slug landing from 0.2 mm of flight (slug.standoff) is
     # cushioned by the kernel-wide approach: 93 MPa at 100 m/s (-36 %), 283 MPa at 200 m/s (-11 %)
     for waves in (granite_30, granite_100, granite_200):
         hammer = waves["water_hammer"]
@@ -97,15 +101,15 @@ def test_water_hammer_of_the_two_impedances(granite_30, granite_100, granite_200
 
 
 def test_load_duration_is_of_the_order_of_radius_over_sound_speed(granite_200):
-    # measured FWHM 0.36 us at 200 m/s (0.40 us at 100 m/s) vs r / c_w = 0.34 us; "of the order": within a factor of 3
+    # measured FWHM 0.36 us at 200 m/s (0.38 us at 100 m/s) vs r / c_w = 0.34 us; "of the order": within a factor of 3
     hammer = granite_200["water_hammer"]
     assert hammer["load_duration_scale_s"] / 3 < hammer["load_duration_fwhm_s"] < 3 * hammer["load_duration_scale_s"]
 
 
 def test_influence_area_and_test_point_stress_grow_with_jet_velocity(granite_100, granite_200):
     # paper 001: influence area and mean effective stress of a test particle increase with jet velocity;
-    # measured area (2D: a width) above 10 MPa 10.6 mm at 100 m/s, 11.6 mm at 200 m/s (volume 59 vs 88 mm^2);
-    # test-point means axis_1mm 20.8 vs 43.5, axis_3mm 12.5 vs 26.3, oblique_2mm 13.8 vs 29.1 MPa
+    # measured area (2D: a width) above 10 MPa 11.2 mm at 100 m/s, 11.8 mm at 200 m/s (volume 60 vs 87 mm^2);
+    # test-point means axis_1mm 21.5 vs 45.8, axis_3mm 12.0 vs 25.2, oblique_2mm 14.0 vs 29.9 MPa
     assert granite_200["influence_area_m2"] > granite_100["influence_area_m2"] > 0.0
     assert granite_200["influence_volume_m3"] > granite_100["influence_volume_m3"]
     for name in ("axis_1mm", "axis_3mm", "oblique_2mm"):
@@ -113,8 +117,8 @@ def test_influence_area_and_test_point_stress_grow_with_jet_velocity(granite_100
                 > 1.5 * granite_100["test_points"][name]["mean_effective_stress_pa"])
 
 
-@pytest.mark.xfail(strict=True, reason="measured mean effective stress granite 43.5 vs limestone 46.3 MPa (axis, 1 mm) and 26.3 vs "
-                   "26.6 MPa (3 mm), with water hammers of 333.1 vs 317.1 MPa: granite's hammer is the larger, as the impedances say, but its loading-window mean is not; the presets differ in stiffness and density only")
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24) mean effective stress granite 45.8 vs limestone 47.9 MPa (axis, 1 mm) "
+                   "and 25.2 vs 26.1 MPa (3 mm), with water hammers of 306.7 vs 302.0 MPa: granite's hammer is the larger, as the impedances say, but its loading-window mean is not; the presets differ in stiffness and density only")
 def test_granite_carries_more_stress_than_limestone(granite_200, limestone_200):
     # paper 001: granite shows the greatest mean effective stress (presets: handbook values, flagged L)
     for name in ("axis_1mm", "axis_3mm"):
@@ -122,8 +126,8 @@ def test_granite_carries_more_stress_than_limestone(granite_200, limestone_200):
                 > limestone_200["test_points"][name]["mean_effective_stress_pa"])
 
 
-@pytest.mark.xfail(strict=True, reason="measured exponential rate 391 1/m at 100 m/s and 388 1/m at 200 m/s (power-law exponent "
-                   "1.19 and 1.18; 393 1/m at 30 m/s), axis line 1-5.9 mm: the rock is linear elastic and the slug is in contact, so the response scales with v and its attenuation does not depend on the load")
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24) exponential rate 398.5 1/m at 100 m/s and 399.2 1/m at 200 m/s "
+                   "(397.9 1/m at 30 m/s), axis line 1-5.9 mm: the rock is linear elastic and the slug is in contact, so the response scales with v and its attenuation does not depend on the load")
 def test_attenuation_rate_grows_with_jet_velocity(granite_100, granite_200):
     # paper 001: the attenuation rate of the stress wave increases with jet velocity ("increases": by 5 % or more)
     assert (granite_200["axis"]["attenuation"]["exponential_rate_per_m"]

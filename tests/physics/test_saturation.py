@@ -190,20 +190,22 @@ def test_saturation_metrics(runs):
 TREND_MARGIN = 1.10
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced (measured 2026-12-23 on the two-phase coupling, 15 us, dx 0.1 mm, "
-                   "accumulated strain 0.06, pore water at 0 Pa gauge): excavated ratio checkered 12.83 % > dry "
-                   "11.33 % > bcc 7.83 % (77/68/47 removed; 141 bcc and 203 checkered failed against 273 dry): the "
-                   "undrained bcc water shares the impact's load with the skeleton, the checkered water (mean pore "
-                   "pressure 16.9 MPa in intact rock at 15 us, bcc -0.04 MPa) pushes it apart. Under eq. 16 with "
-                   "Bishop's S_r p added (before issue 16): dry 11.33 > bcc 7.83 ~ checkered 7.67 %. No constant "
-                   "tuned")
+@pytest.mark.xfail(strict=True, reason="not reproduced (measured 2026-12-24 on the two-phase coupling, 15 us, dx 0.1 mm, "
+                   "accumulated strain 0.06, pore water at 0 Pa gauge): excavated ratio checkered 23.83 % > dry "
+                   "5.00 % > bcc 2.83 % (143/30/17 removed; 166 bcc and 279 checkered failed against 223 dry). "
+                   "Before the wetted rock's density rate summed its own body only (2026-12-23): checkered 12.83 % > "
+                   "dry 11.33 % > bcc 7.83 %, the checkered water (mean pore pressure 16.9 MPa in intact rock at 15 "
+                   "us, bcc -0.04 MPa) pushing the skeleton apart, the undrained bcc water sharing its load. Under "
+                   "eq. 16 with Bishop's S_r p added (before issue 16): dry 11.33 > bcc 7.83 ~ checkered 7.67 %. No "
+                   "constant tuned")
 def test_bcc_excavates_more_than_checkered(runs):
     """Paper 000 §4.2: excavated ratio bcc (0.698 %) > checkered (0.479 %), by more than the round-off scatter."""
     assert runs["bcc"]["excavated_ratio_percent"] > TREND_MARGIN * runs["checkered"]["excavated_ratio_percent"], runs
 
 
 @pytest.mark.xfail(strict=True, reason="not reproduced (measured, same runs): entrance diameter dry 4.0 mm, "
-                   "checkered 4.0 mm, bcc 2.6 mm (under eq. 16 with Bishop's S_r p added, before issue 16: 4.0, "
+                   "checkered 4.0 mm, bcc 1.6 mm (2.6 mm for bcc before 2026-12-24; "
+                   "under eq. 16 with Bishop's S_r p added, before issue 16: 4.0, "
                    "2.6, 2.6 mm): the bcc pore water resists the impact instead of weakening the rock under the "
                    "strain criterion, which reads no stress; no constant tuned")
 def test_saturated_entrance_wider_than_dry(runs):

@@ -43,9 +43,12 @@ def test_outputs_are_complete(base, tmp_path_factory):
     # 2D: the removed top-layer width spans at most the axis to the farthest removed top cell (to rounding)
     assert 0.0 < base["entrance_equivalent_diameter_m"] <= base["entrance_diameter_m"] * (1.0 + 1e-9)
     # water hammer of physical water (c_w = 1480 m/s): rho_w c_w v = 363 MPa. Each series reaches at least the
-    # stagnation pressure and stays under 1.5 x that: the mixed probe (measured 306 MPa), the water's
-    # stagnation-point pressure (265 MPa; 401 MPa before water-rock pairs took the volume form); the rock under
-    # it is compressed (sigma_zz < 0; measured -329 MPa)
+    # stagnation pressure and stays under 1.5 x that: the mixed probe (measured 128 MPa; 306 MPa before the
+    # wetted rock's density rate summed its own body only), the water's stagnation-point pressure (243 MPa;
+    # 265 MPa before, 401 MPa before water-rock pairs took the volume form); the rock under it is compressed
+    # (sigma_zz < 0; measured -102 MPa, -329 MPa before: the face rows' zig-zag of
+    # tests/physics/test_interface_pressure.py::test_water_arriving_on_rock_loads_it_uniformly). The probe is
+    # sampled every 0.75 us, longer than the water hammer lasts (0.5 mm / c_w = 0.34 us): these are not peaks.
     hammer = 1000 * 1480 * 244.9
     water, szz = base["peak_impact_water_pressure_pa"], base["min_impact_rock_sigma_zz_pa"]
     assert 0.5 * 1000 * 244.9 ** 2 < base["peak_impact_pressure_pa"] < 1.5 * hammer
@@ -53,25 +56,17 @@ def test_outputs_are_complete(base, tmp_path_factory):
     assert -1.5 * hammer < szz < 0.0
 
 
-@pytest.mark.xfail(strict=True, reason="not reproduced on this small, short run: measured depth/diameter "
-                   "0.083 (accumulated strain 0.06; 0.11 before solids in absorbing layers were kept intact in "
-                   "822e0ca, 0.20 before the hourglass control of 388a7d1, 0.21 before the "
-                   "debris change of de2be85, 0.31 before the volume-form water-rock pairs) vs 0.92 (travel "
-                   "distance 6 um; 0.75 before 822e0ca) at 15 us with the 0.8 mm "
-                   "non-reflecting layers (0.18 vs 0.35 with bare walls); the impact's outgoing wave "
-                   "displaces the whole block by more than 6 um, so the travel criterion fails all of it "
-                   "outside the layers (264 of its 600 rock particles, all 600 before 822e0ca; the crater "
-                   "reaches the bottom layer: wall_steepness 1.0), "
-                   "unlike the sustained-jet craters of the paper's figures. Nor on the paper-sized 3D example "
-                   "waterjet_paper_3d (20 mm block, 100 us; dx 0.25 / 0.2 mm): the current critical strain "
-                   "0.0031 grows a bowl (depth/diameter 0.39 / 0.43, wall_steepness 0.85 / 0.87), the "
-                   "travel distance 6 um fails only the impact zone (a pit 0 / 2 cells deep)")
 def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
     """Paper 000 Figs. 6-7: depth/diameter(critical strain) > depth/diameter(travel distance).
 
-    Travel threshold 6 um (0.06 dx): without failure, the impact displaces the rock under the jet by
-    4-14 um in these 15 us with bare walls, so this threshold failed the impact zone there (not the whole
-    block); through the non-reflecting layers the outgoing wave displaces all of the block by more."""
+    Travel threshold 6 um (0.06 dx). Measured (2026-12-24): depth/diameter 1.0 (0.8 mm pit, 63 failed) against
+    0.92 with travel distance, but not the paper's bowl: the impact's outgoing wave displaces the whole block
+    by more than 6 um through the non-reflecting layers, so travel distance fails 264 of its 600 rock
+    particles and its crater reaches the bottom layer (wall_steepness 1.0). Before the wetted rock's density
+    rate summed its own body only this was a strict xfail: 0.083 against 0.92, the surface rows' jitter under
+    the spreading water accumulating strain into a wide, shallow dish. Nor is the paper's ordering shown on the
+    paper-sized 3D example waterjet_paper_3d (measured before: critical strain 0.0031 grows a bowl, depth/
+    diameter 0.39 / 0.43 at dx 0.25 / 0.2 mm; travel distance 6 um a pit 0 / 2 cells deep)."""
     travel = _run(tmp_path_factory, "travel", failure=FailureSpec(criterion="travel_distance", threshold=6.0e-6))
     assert base["depth_to_diameter"] > travel["depth_to_diameter"], (base, travel)
 
@@ -79,10 +74,11 @@ def test_strain_columnar_vs_travel_bowl(base, tmp_path_factory):
 def test_repulsion_ejects_fractured_particles(base, tmp_path_factory):
     """Paper 000 §4.1: with eq. 19 off, fewer fractured particles leave their sites (removed count).
 
-    Measured: 48 removed with D = v^2, 41 without (15 us, with the non-reflecting layers; 65 vs 57 before
+    Measured: 23 removed with D = v^2, 22 without (15 us, with the non-reflecting layers; 48 vs 41 before the
+    wetted rock's density rate summed its own body only, 65 vs 57 before
     the hourglass control of 388a7d1; 50 vs 41 before
     the debris change of de2be85, 50 vs 47 before water-rock pairs took the volume form): ordered as the
-    paper says."""
+    paper says, by one particle now (a weak ordering on this small run)."""
     off = _run(tmp_path_factory, "norepulsion", repulsion_strength=0.0)
     assert base["removed_particles"] > off["removed_particles"], (base, off)
 
