@@ -265,9 +265,10 @@ def round_jet_pair(tmp_path_factory):
 @pytest.mark.long
 def test_axisymmetric_round_jet_is_the_3d_jet_for_a_fraction_of_the_cost(round_jet_pair):
     """Issue 18: the same round jet in (r, z) and in the 3D quarter model (dx = 0.1 mm, 10 cells across the
-    1 mm jet, 40 us). Measured alone on 2 threads: 770 particles, 6.0 s against 11,080 particles, 163 s (27
-    times cheaper; the issue asks 20); the water hammer on the axis 238.5 against 238.6 MPa. Long: the 3D run
-    is about 3 minutes."""
+    1 mm jet, 40 us). Measured alone on 2 threads (2026-12-24): 770 particles, 5.0 s against 11,080 particles,
+    133.6 s (27 times cheaper; the issue asks 20); the water hammer on the axis 217.7 against 217.8 MPa (238.5
+    / 238.6 before the wetted rock's density rate summed its own body only). Long: the 3D run is about 2-3
+    minutes."""
     axi, quarter = round_jet_pair
     cost = quarter["run"]["wall_time_s"] / axi["run"]["wall_time_s"]
     hammer = [m["scenario"]["peak_impact_water_pressure_pa"] for m in (axi, quarter)]
@@ -278,20 +279,21 @@ def test_axisymmetric_round_jet_is_the_3d_jet_for_a_fraction_of_the_cost(round_j
 
 
 @pytest.mark.long
-@pytest.mark.xfail(strict=True, reason="measured at dx = 0.1 mm, 40 us (axisymmetric / 3D quarter model): crater "
-                   "depth 0.3 / 0.4 mm (deepest 0.4 / 0.5), entrance 2.0 / 2.85 mm, volume 0.77 / 1.92 mm^3, failed "
-                   "rock 59 / 813 particles (rings / quarter-model particles). The jet loads both alike (water hammer "
-                   "238.5 / 238.6 MPa; peak-stress zones within 6 %, test above); the craters part after failure: "
-                   "the accumulated criterion integrates the surface rock's jitter under the spreading water (top "
-                   "layer, r = 0.4-1.2 mm, 20-40 us: +0.027 / +0.047 accumulated while its elastic strain moves "
-                   "0.0005 / 0.002), and under the state criterion critical_strain 0.01 the crater is not converged "
-                   "in dx in either model (volume, mm^3: axisymmetric 0.025 / 0.85 / 1.56 / 2.00 at dx = 0.2 / 0.1 / "
-                   "0.05 / 0.025 mm; 3D 0 / 1.50 / 2.29 at 0.2 / 0.1 / 0.05 mm, the last bounded by this block)")
+@pytest.mark.xfail(strict=True, reason="measured (2026-12-24) at dx = 0.1 mm, 40 us (axisymmetric / 3D quarter "
+                   "model): no crater in either, 20 / 97 failed and 0 / 0 removed rock particles under the "
+                   "example's accumulated strain 0.06; under critical_strain 0.01 24 / 78 failed, 0 / 21 removed, "
+                   "depth 0 / 0.3 mm, 0 / 0.084 mm^3. The jet loads both alike (water hammer 217.7 / 217.8 MPa). "
+                   "Before the wetted rock's density rate summed its own body only, the surface rock's jitter under "
+                   "the spreading water fed the accumulated criterion: depth 0.3 / 0.4 mm, entrance 2.0 / 2.85 mm, "
+                   "volume 0.77 / 1.92 mm^3 (59 / 813 failed), and critical_strain 0.01 gave 0.85 / 1.50 mm^3, not "
+                   "converged in dx")
 def test_axisymmetric_crater_matches_the_3d_quarter_model(round_jet_pair):
-    """Issue 18: crater depth, entrance diameter and excavated volume within 10 % of each other."""
+    """Issue 18: crater depth, entrance diameter and excavated volume within 10 % of each other (two craters:
+    empty ones would agree vacuously)."""
     axi, quarter = (m["scenario"] for m in round_jet_pair)
     for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume"):
         print(f"{key}: {axi[key]:.4g} / {quarter[key]:.4g}")
+    assert axi["crater_volume"] > 0.0 and quarter["crater_volume"] > 0.0
     for key in ("crater_depth_m", "entrance_diameter_m", "crater_volume"):
         assert axi[key] == pytest.approx(quarter[key], rel=0.10)
 
