@@ -43,8 +43,9 @@ rock that is there, at any resolution):
   `resolution_warning` says why the crater numbers mean little when the nozzle has fewer than
   MIN_CELLS_ACROSS_NOZZLE cells across (the shipped waterjet examples have 10) or a crater is under
   MIN_CRATER_CELLS cells deep or wide (one cell more or less is then a large step), nothing was removed on
-  the axis (depth 0 beside a crater) or its entrance spans the whole block (it is bounded by the block,
-  not by the jet); null otherwise.
+  the axis (depth 0 beside a crater), rock failed but none was removed (an empty crater over failed rock
+  held in place) or its entrance spans the whole block (it is bounded by the block, not by the jet); null
+  otherwise.
 """
 from __future__ import annotations
 
@@ -166,11 +167,13 @@ def waterjet_metrics(spec, sim, rows: list[list[float]], columns: list[str], out
                            "the simulated half (2D) / quarter (3D) model") + "; lengths, volume and ratio for the full jet",
         "removal_rule": f"failed and displaced > {REMOVAL_DISPLACEMENT} dx from the initial position",
         "saturation": _saturation_facts(sim, rock, intact),
-        **resolution_facts(spec.nozzle_diameter, dx, geom, int(removed.sum()), spec.resolved_rock_width),
+        **resolution_facts(spec.nozzle_diameter, dx, geom, int(removed.sum()), int(failed.sum()),
+                           spec.resolved_rock_width),
     }
 
 
-def resolution_facts(nozzle_diameter: float, dx: float, geom: dict, removed: int, block_width: float) -> dict:
+def resolution_facts(nozzle_diameter: float, dx: float, geom: dict, removed: int, failed: int,
+                     block_width: float) -> dict:
     """How many cells resolve the jet and the crater, and a warning when too few do or the crater reaches
     the block's sides (module docstring); lengths [m]."""
     across = nozzle_diameter / dx
@@ -182,6 +185,10 @@ def resolution_facts(nozzle_diameter: float, dx: float, geom: dict, removed: int
     if removed and min(deep, wide) < MIN_CRATER_CELLS:
         reasons.append(f"the crater is {deep:.3g} cells deep and {wide:.3g} wide (under {MIN_CRATER_CELLS}): "
                        "its sizes move in whole-cell steps")
+    if failed and not removed:
+        reasons.append(f"{failed} rock particles failed but none was removed (the removal rule: failed and "
+                       f"displaced > {REMOVAL_DISPLACEMENT} dx), so the crater is empty: failed rock held in place, "
+                       "e.g. under the jet's stagnation point (images/failure_map.png shows it)")
     if removed and geom["depth_m"] == 0.0:
         reasons.append(f"nothing was removed on the axis, so crater_depth_m is 0; the crater's deepest cell "
                        f"reaches {geom['max_depth_m']:.3g} m (crater_max_depth_m)")

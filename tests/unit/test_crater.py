@@ -61,23 +61,26 @@ def test_a_crater_off_the_axis_has_a_deepest_point_but_no_axis_depth():
 
 def test_resolution_warning():
     """Cells across the nozzle and in the crater; a warning for a coarse jet, a crater of a few cells, one
-    as wide as the block or one with nothing removed on the axis, none for a resolved one (dx = 0.1 mm,
-    1 mm nozzle, crater 5 x 20 cells)."""
+    as wide as the block, one with nothing removed on the axis or failed rock none of which was removed, none
+    for a resolved one (dx = 0.1 mm, 1 mm nozzle, crater 5 x 20 cells)."""
     geom = {"depth_m": 5.0e-4, "max_depth_m": 5.0e-4, "entrance_diameter_m": 2.0e-3, "surface_z_m": 0.0}
-    fine = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=8.0e-3)
+    fine = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, failed=60, block_width=8.0e-3)
     assert fine["resolution_warning"] is None
     assert fine["resolution"]["cells_across_nozzle"] == pytest.approx(10.0)
     assert fine["resolution"]["crater_cells_deep"] == pytest.approx(5.0)
-    coarse = resolution_facts(1.0e-3, 2.0e-4, geom, removed=10, block_width=4.0e-3)
+    coarse = resolution_facts(1.0e-3, 2.0e-4, geom, removed=10, failed=20, block_width=4.0e-3)
     assert "5 cells across the nozzle" in coarse["resolution_warning"]
-    shallow = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 2.0e-4}, removed=4, block_width=8.0e-3)
+    shallow = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 2.0e-4}, removed=4, failed=9, block_width=8.0e-3)
     assert "2 cells deep" in shallow["resolution_warning"]
-    wide = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, block_width=2.0e-3)
+    wide = resolution_facts(1.0e-3, 1.0e-4, geom, removed=40, failed=60, block_width=2.0e-3)
     assert "whole block" in wide["resolution_warning"]
-    ring = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0}, removed=40, block_width=8.0e-3)
+    ring = resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0}, removed=40, failed=60, block_width=8.0e-3)
     assert "nothing was removed on the axis" in ring["resolution_warning"]
-    assert resolution_facts(1.0e-3, 1.0e-4, {**geom, "depth_m": 0.0, "entrance_diameter_m": 0.0}, removed=0,
+    empty = {**geom, "depth_m": 0.0, "entrance_diameter_m": 0.0}
+    assert resolution_facts(1.0e-3, 1.0e-4, empty, removed=0, failed=0,
                             block_width=8.0e-3)["resolution_warning"] is None  # no crater: nothing to resolve
+    held = resolution_facts(1.0e-3, 1.0e-4, empty, removed=0, failed=21, block_width=8.0e-3)
+    assert "21 rock particles failed but none was removed" in held["resolution_warning"]
 
 
 R = 40.0  # crater radius and depth of the hand-made shapes [dx]
