@@ -242,7 +242,7 @@ def fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rh
     nor the solid the water's tangential motion; the artificial viscosity Pi damps the normal approach only
     (engine.sph.pairs.normal_approach). The solid's density rate sums its own body only: with the water's
     velocity in it, water arriving across a gap compressed the face rows before it touched them (a row-to-row
-    zig-zag of 1.52 / 2.38 / 0.75 / 1.34 times the acoustic load, 245 m/s water on rock in 1D) and a ball
+    zig-zag of 2.06 / 0.65 / 1.15 times the Riemann stress, 245 m/s water on rock in 1D) and a ball
     drifting at 1 mm/s in still water set the water moving at 2.35 m/s by 8 us in rings and 9 m/s by 20 us in
     3D; without it they are 1.5 and 1.6 mm/s, and the face row's continuity is one-sided like a free surface's
     (a water column at rest on rock: the face row 11.7 % under the closed form; tests/physics/
@@ -259,7 +259,7 @@ def fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rh
     density). Its real density there, down to 0.06 kg/m^3 in water squeezed out from under a steel shot, made
     1 / (rho_i rho_j) blow a particle-jet run up (dt collapse)."""
     k = i if solid_i else j
-    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    n0, n1, n2 = _surface_normal(real, k)
     if n0 != 0.0 or n1 != 0.0 or n2 != 0.0:
         g_n = n0 * gx + n1 * gy + n2 * gz
         vdotg += (n0 * vx + n1 * vy + n2 * vz) * g_n - (vx * gx + vy * gy + vz * gz)
@@ -279,16 +279,22 @@ def fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rh
 def normal_approach(real, k, vx, vy, vz, dx, dy, dz):
     """(v_ij . n)(x_ij . n) of a water-solid pair, n solid k's outward unit normal (v_ij . x_ij where k has
     none): the approach along the wetted face's normal, which the pair's artificial viscosity damps."""
-    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    n0, n1, n2 = _surface_normal(real, k)
     if n0 == 0.0 and n1 == 0.0 and n2 == 0.0:
         return vx * dx + vy * dy + vz * dz
     return (n0 * vx + n1 * vy + n2 * vz) * (n0 * dx + n1 * dy + n2 * dz)
 
 
 @inline
+def _surface_normal(real, k):
+    """Solid particle k's outward unit normal (field surface_normal; 0 deep inside)."""
+    return real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+
+
+@inline
 def _normal_deviator(real, k):
     """n . s . n of solid particle k: its deviatoric stress [Pa] along its surface normal."""
-    n0, n1, n2 = real[SURFACE_NORMAL, k], real[SURFACE_NORMAL + 1, k], real[SURFACE_NORMAL + 2, k]
+    n0, n1, n2 = _surface_normal(real, k)
     return (n0 * n0 * real[SDEV, k] + n1 * n1 * real[SDEV + 1, k] + n2 * n2 * real[SDEV + 2, k]
             + 2.0 * (n0 * n1 * real[SDEV + 3, k] + n0 * n2 * real[SDEV + 4, k] + n1 * n2 * real[SDEV + 5, k]))
 

@@ -179,7 +179,11 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
             if prm.axisymmetric:  # continuity's cylindrical form (engine.sph.axisymmetric)
                 vdotg = axisymmetric.ring_velocity_dot_gradient(real, j, vxi, vzi, vx, vz, gx, gz, radius_i,
                                                                 prm.axis_floor)
-            pi_ij = artificial_viscosity(vx * dx + vy * dy + vz * dz, r2, h, row_i, row_j, rho_i, rho_j)
+            if cls == pairs.FLUID_SOLID or cls == pairs.SOLID_FLUID:  # water on a dry solid: its normal approach
+                approach = pairs.normal_approach(real, i if solid_i else j, vx, vy, vz, dx, dy, dz)
+            else:
+                approach = vx * dx + vy * dy + vz * dz
+            pi_ij = artificial_viscosity(approach, r2, h, row_i, row_j, rho_i, rho_j)
             if pi_ij != 0.0 and solid_i and (cls == pairs.SOLID_SOLID or cls == pairs.WALL_PAIR):
                 pi_ij *= pairs.debris_viscosity_scale(real, ints, i, j, wall_j)
             iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij  # eq. 12's isotropic factor
@@ -201,8 +205,6 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
                                         gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
             else:
                 wetted = True
-                pi_ij = artificial_viscosity(pairs.normal_approach(real, i if solid_i else j, vx, vy, vz, dx, dy, dz),
-                                             r2, h, row_i, row_j, rho_i, rho_j)
                 share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rho_j, m_j,
                                           vdotg, pi_ij, row_i[RHO0] if not solid_i else row_j[RHO0])
             ax += share[0]
