@@ -19,7 +19,13 @@ from engine.materials.table import (
     SHEAR,
     SOUND,
 )
-from engine.materials.tensor import VOIGT_A, VOIGT_B, symmetric_eigen
+from engine.materials.tensor import (
+    LARGEST_EIGENVALUE_TOLERANCE,
+    VOIGT_A,
+    VOIGT_B,
+    largest_eigenvalue,
+    symmetric_eigen,
+)
 from engine.spec.materials import ElasticMaterial
 
 MODEL = 1
@@ -101,8 +107,18 @@ def artificial_stress(sigma, density, epsilon, out6, values, vectors):
 
     sigma: (3, 3) total stress (tension positive). In the principal frame R_aa = -epsilon sigma_aa / rho^2
     for tensile sigma_aa, 0 otherwise; rotated back and written as 6 components. sigma is overwritten;
-    values (3,) and vectors (3, 3) are scratch.
+    values (3,) and vectors (3, 3) are scratch. A stress whose largest principal value is below zero by more
+    than the closed form's error (engine.materials.tensor.largest_eigenvalue) has no tensile one: R = 0 without
+    the eigenvectors (most solid particles, and the Jacobi rotations were most of the pressure pass).
     """
+    magnitude = 0.0
+    for a in range(3):
+        for b in range(3):
+            magnitude = max(magnitude, abs(sigma[a, b]))
+    if largest_eigenvalue(sigma) <= -LARGEST_EIGENVALUE_TOLERANCE * magnitude:
+        for k in range(6):
+            out6[k] = 0.0
+        return
     symmetric_eigen(sigma, values, vectors)
     for k in range(6):
         a, b = VOIGT_A[k], VOIGT_B[k]

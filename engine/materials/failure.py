@@ -39,7 +39,7 @@ import math
 from engine._jit import inline
 from engine.materials import drucker_prager
 from engine.materials.table import DEBRIS_CONE, FAILURE, FAILURE_THRESHOLD, SHEAR
-from engine.materials.tensor import full_tensor, symmetric_eigen
+from engine.materials.tensor import full_tensor, largest_eigenvalue
 from engine.particles.fields import (
     DAMAGE,
     FAILED,
@@ -67,13 +67,13 @@ CRITERIA = {"none": NONE, "critical_strain": CRITICAL_STRAIN, "accumulated_strai
 
 @inline
 def effective_principal_stress(real, i, mats):
-    """Largest principal (effective) stress of particle i, of sigma = -P I + s [Pa]; `mats` (3, 3, 3) scratch."""
-    sigma, vectors, values = mats[0], mats[1], mats[2, 0]
+    """Largest principal (effective) stress of particle i, of sigma = -P I + s [Pa], in closed form
+    (engine.materials.tensor.largest_eigenvalue); `mats` (3, 3, 3) scratch."""
+    sigma = mats[0]
     full_tensor(real[SDEV:SDEV + 6, i], sigma)
     for a in range(3):
         sigma[a, a] -= real[PRES, i]
-    symmetric_eigen(sigma, values, vectors)
-    return max(values[0], values[1], values[2])
+    return largest_eigenvalue(sigma)
 
 
 @inline

@@ -19,6 +19,30 @@ def full_tensor(v6, out):
     out[1, 2] = out[2, 1] = v6[5]
 
 
+# largest_eigenvalue's error bound, relative to the matrix's largest component (measured against LAPACK: at
+# most 7e-9 on the stresses of elastic_block_3d after 20 steps, 1.4e-8 on 4,000 rotated tensors with double or
+# nearly double eigenvalues, tests/unit/test_tensor.py)
+LARGEST_EIGENVALUE_TOLERANCE = 1.0e-7
+
+
+@inline
+def largest_eigenvalue(a):
+    """Largest eigenvalue of a symmetric 3x3 matrix in closed form (Smith 1961, Commun. ACM 4(4) 168: the
+    trigonometric roots of the characteristic cubic), a quarter of `symmetric_eigen`'s cost. Where the two
+    largest eigenvalues (nearly) coincide it is accurate to about sqrt(machine epsilon) of the matrix's spread,
+    LARGEST_EIGENVALUE_TOLERANCE of its largest component at most; exact for a diagonal matrix."""
+    off = a[0, 1] * a[0, 1] + a[0, 2] * a[0, 2] + a[1, 2] * a[1, 2]
+    if off == 0.0:
+        return max(a[0, 0], a[1, 1], a[2, 2])
+    q = (a[0, 0] + a[1, 1] + a[2, 2]) / 3.0
+    b00, b11, b22 = a[0, 0] - q, a[1, 1] - q, a[2, 2] - q
+    p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * off) / 6.0)
+    det = (b00 * (b11 * b22 - a[1, 2] * a[1, 2]) - a[0, 1] * (a[0, 1] * b22 - a[1, 2] * a[0, 2])
+           + a[0, 2] * (a[0, 1] * a[1, 2] - b11 * a[0, 2]))
+    half_det = min(max(det / (2.0 * p * p * p), -1.0), 1.0)  # det((A - q I) / p) / 2, in [-1, 1]
+    return q + 2.0 * p * math.cos(math.acos(half_det) / 3.0)
+
+
 @inline
 def symmetric_eigen(a, values, vectors):
     """Eigenvalues and column eigenvectors of a symmetric 3x3 matrix by cyclic Jacobi rotations; `a` is
