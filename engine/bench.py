@@ -169,10 +169,46 @@ def run_profile(cases: list[str] | None, as_json: bool) -> int:
     return 0
 
 
+def _measure_in_process(case: str, steps: int | None, backend: str, n_threads: int) -> dict:
+    """`measure` in a fresh process with `n_threads` Numba threads."""
+    env = {**os.environ, "NUMBA_NUM_THREADS": str(n_threads)}
+    code = (f"import json; from engine.bench import measure; "
+            f"print(json.dumps(measure({case!r}, {steps!r}, {backend!r})))")
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    if proc.returncode != 0:
+        raise subprocess.CalledProcessError(proc.returncode, code, stderr=proc.stderr)
+    return json.loads(proc.stdout.strip().splitlines()[-1])
+
+
+def summarise(rows: list[dict]) -> list[dict]:
+    """Per case and thread count over the rounds: the median and range of particle-steps/s and dynamic
+    particle-steps/s, and, where dam_break_3d ran in the same round at the same thread count, the median of the
+    per-round ratios dam break / this case (the figure issue 17's "solids within 2x of the fluid case" reads)."""
+    fluid = {(r["round"], r["threads"]): r for r in rows if r["case"] == "dam_break_3d"}
+    out = []
+    for case, n_threads in dict.fromkeys((r["case"], r["threads"]) for r in rows):
+        mine = [r for r in rows if r["case"] == case and r["threads"] == n_threads]
+        rates = [r["particle_steps_per_s"] for r in mine]
+        dynamic = [r["dynamic_particle_steps_per_s"] for r in mine]
+        paired = [(fluid[(r["round"], n_threads)], r) for r in mine if (r["round"], n_threads) in fluid]
+        out.append({
+            "case": case, "threads": n_threads, "rounds": len(mine),
+            "particle_steps_per_s": float(np.median(rates)), "particle_steps_per_s_range": [min(rates), max(rates)],
+            "dynamic_particle_steps_per_s": float(np.median(dynamic)),
+            "dam_break_over_this": float(np.median([f["particle_steps_per_s"] / r["particle_steps_per_s"]
+                                                    for f, r in paired])) if paired else None,
+            "dam_break_over_this_dynamic": float(np.median([
+                f["dynamic_particle_steps_per_s"] / r["dynamic_particle_steps_per_s"] for f, r in paired]))
+            if paired else None,
+        })
+    return out
+
+
 def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | None, as_json: bool,
-              backend: str = "cpu") -> int:
-    """Run every case at every thread count, each in a fresh process; print a table or JSON lines. On the
-    cuda backend the threads are the host's, which only drives the GPU."""
+              backend: str = "cpu", rounds: int = 1) -> int:
+    """Run every case at every thread count, each in a fresh process, `rounds` times (round after round, so a
+    slow spell of the machine falls on every case alike); print a table or JSON lines, and with more than one
+    round a summary (`summarise`). On the cuda backend the threads are the host's, which only drives the GPU."""
     cases = cases or list(DEFAULT_CASES)
     threads = threads or [1, 2]
     for case in cases:
@@ -181,24 +217,45 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
     if not as_json:
         print(f"{'case':<18}{'threads':>8}{'particles':>11}{'steps':>7}{'M p-steps/s':>13}{'M dyn/s':>9}"
               f"{'M pairs/s':>11}{'peak MB':>9}{'wall s':>8}{'sim s':>9}")
-    for case in cases:
-        for n_threads in threads:
-            env = {**os.environ, "NUMBA_NUM_THREADS": str(n_threads)}
-            code = (f"import json; from engine.bench import measure; "
-                    f"print(json.dumps(measure({case!r}, {steps!r}, {backend!r})))")
-            proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
-            if proc.returncode != 0:
-                print(proc.stderr, file=sys.stderr)
-                return proc.returncode
-            row = json.loads(proc.stdout.strip().splitlines()[-1])
-            if as_json:
-                print(json.dumps(row), flush=True)
-            else:
-                print(f"{row['case']:<18}{row['threads']:>8}{row['particles']:>11}{row['steps']:>7}"
-                      f"{row['particle_steps_per_s'] / 1e6:>13.3f}{row['dynamic_particle_steps_per_s'] / 1e6:>9.3f}"
-                      f"{row['pair_interactions_per_s'] / 1e6:>11.1f}"
-                      f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}", flush=True)
+    rows = []
+    for round_number in range(1, rounds + 1):
+        for case in cases:
+            for n_threads in threads:
+                try:
+                    row = _measure_in_process(case, steps, backend, n_threads)
+                except subprocess.CalledProcessError as failure:
+                    print(failure.stderr, file=sys.stderr)
+                    return failure.returncode
+                row["round"] = round_number
+                rows.append(row)
+                if as_json:
+                    print(json.dumps(row), flush=True)
+                else:
+                    print(f"{row['case']:<18}{row['threads']:>8}{row['particles']:>11}{row['steps']:>7}"
+                          f"{row['particle_steps_per_s'] / 1e6:>13.3f}"
+                          f"{row['dynamic_particle_steps_per_s'] / 1e6:>9.3f}"
+                          f"{row['pair_interactions_per_s'] / 1e6:>11.1f}"
+                          f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}", flush=True)
+    if rounds > 1:
+        _print_summary(summarise(rows), as_json)
     return 0
+
+
+def _print_summary(summary: list[dict], as_json: bool) -> None:
+    if as_json:
+        for row in summary:
+            print(json.dumps({"summary": True, **row}), flush=True)
+        return
+    print(f"\nmedian of {summary[0]['rounds']} rounds")
+    print(f"{'case':<18}{'threads':>8}{'M p-steps/s':>13}{'range':>15}{'M dyn/s':>9}{'dam break / this':>18}"
+          f"{'dynamic':>9}")
+    for row in summary:
+        low, high = row["particle_steps_per_s_range"]
+        ratio = "" if row["dam_break_over_this"] is None else f"{row['dam_break_over_this']:.2f}"
+        ratio_dyn = "" if row["dam_break_over_this_dynamic"] is None else f"{row['dam_break_over_this_dynamic']:.2f}"
+        print(f"{row['case']:<18}{row['threads']:>8}{row['particle_steps_per_s'] / 1e6:>13.3f}"
+              f"{f'{low / 1e6:.3f}-{high / 1e6:.3f}':>15}{row['dynamic_particle_steps_per_s'] / 1e6:>9.3f}"
+              f"{ratio:>18}{ratio_dyn:>9}", flush=True)
 
 
 def warm_up() -> None:

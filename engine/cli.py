@@ -39,6 +39,8 @@ def _parser() -> argparse.ArgumentParser:
                        "block_4m (repeatable; default all but block_4m)")
     bench.add_argument("--steps", type=int, help="steps per case (default: 0.02 s simulated / 20 steps)")
     bench.add_argument("--threads", type=int, action="append", help="thread counts (default 1 and 2)")
+    bench.add_argument("--rounds", type=int, default=1, help="measure every case this many times, round after "
+                       "round, and print the median, range and ratio to dam_break_3d of each (default 1)")
     bench.add_argument("--backend", choices=("cpu", "cuda"), default="cpu",
                        help="numerics.backend of every case (cuda: an NVIDIA GPU through numba-cuda)")
     bench.add_argument("--profile", action="store_true", help="time each phase of a step instead (this process's "
@@ -205,8 +207,11 @@ def main(argv: list[str] | None = None) -> int:
         from engine.bench import run_bench, run_profile
         if args.profile:
             return run_profile(cases=args.case, as_json=args.json)
+        if args.rounds < 1:
+            print("jetsph bench: --rounds must be at least 1", file=sys.stderr)
+            return EXIT_INVALID
         return run_bench(cases=args.case, steps=args.steps, threads=args.threads, as_json=args.json,
-                         backend=args.backend)
+                         backend=args.backend, rounds=args.rounds)
     return EXIT_INVALID
 
 
