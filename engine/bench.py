@@ -182,8 +182,8 @@ def _measure_in_process(case: str, steps: int | None, backend: str, n_threads: i
 
 def summarise(rows: list[dict]) -> list[dict]:
     """Per case and thread count over the rounds: the median and range of particle-steps/s and dynamic
-    particle-steps/s, and, where dam_break_3d ran in the same round at the same thread count, the median of the
-    per-round ratios dam break / this case (the figure issue 17's "solids within 2x of the fluid case" reads)."""
+    particle-steps/s, and, where dam_break_3d ran in the same round at the same thread count, the median of
+    the per-round ratios dam break / this case (what issue 17's "solids within 2x of the fluid case" reads)."""
     fluid = {(r["round"], r["threads"]): r for r in rows if r["case"] == "dam_break_3d"}
     out = []
     for case, n_threads in dict.fromkeys((r["case"], r["threads"]) for r in rows):
@@ -193,7 +193,8 @@ def summarise(rows: list[dict]) -> list[dict]:
         paired = [(fluid[(r["round"], n_threads)], r) for r in mine if (r["round"], n_threads) in fluid]
         out.append({
             "case": case, "threads": n_threads, "rounds": len(mine),
-            "particle_steps_per_s": float(np.median(rates)), "particle_steps_per_s_range": [min(rates), max(rates)],
+            "particle_steps_per_s": float(np.median(rates)),
+            "particle_steps_per_s_range": [min(rates), max(rates)],
             "dynamic_particle_steps_per_s": float(np.median(dynamic)),
             "dam_break_over_this": float(np.median([f["particle_steps_per_s"] / r["particle_steps_per_s"]
                                                     for f, r in paired])) if paired else None,
@@ -208,7 +209,8 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
               backend: str = "cpu", rounds: int = 1) -> int:
     """Run every case at every thread count, each in a fresh process, `rounds` times (round after round, so a
     slow spell of the machine falls on every case alike); print a table or JSON lines, and with more than one
-    round a summary (`summarise`). On the cuda backend the threads are the host's, which only drives the GPU."""
+    round a summary (`summarise`). On the cuda backend the threads are the host's, which only drive the
+    GPU."""
     cases = cases or list(DEFAULT_CASES)
     threads = threads or [1, 2]
     for case in cases:
@@ -235,7 +237,8 @@ def run_bench(cases: list[str] | None, steps: int | None, threads: list[int] | N
                           f"{row['particle_steps_per_s'] / 1e6:>13.3f}"
                           f"{row['dynamic_particle_steps_per_s'] / 1e6:>9.3f}"
                           f"{row['pair_interactions_per_s'] / 1e6:>11.1f}"
-                          f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}", flush=True)
+                          f"{row['peak_rss_mb']:>9.0f}{row['wall_s']:>8.2f}{row['simulated_s']:>9.4f}",
+                          flush=True)
     if rounds > 1:
         _print_summary(summarise(rows), as_json)
     return 0
@@ -251,8 +254,8 @@ def _print_summary(summary: list[dict], as_json: bool) -> None:
           f"{'dynamic':>9}")
     for row in summary:
         low, high = row["particle_steps_per_s_range"]
-        ratio = "" if row["dam_break_over_this"] is None else f"{row['dam_break_over_this']:.2f}"
-        ratio_dyn = "" if row["dam_break_over_this_dynamic"] is None else f"{row['dam_break_over_this_dynamic']:.2f}"
+        ratio, ratio_dyn = (("" if row[key] is None else f"{row[key]:.2f}")
+                            for key in ("dam_break_over_this", "dam_break_over_this_dynamic"))
         print(f"{row['case']:<18}{row['threads']:>8}{row['particle_steps_per_s'] / 1e6:>13.3f}"
               f"{f'{low / 1e6:.3f}-{high / 1e6:.3f}':>15}{row['dynamic_particle_steps_per_s'] / 1e6:>9.3f}"
               f"{ratio:>18}{ratio_dyn:>9}", flush=True)
