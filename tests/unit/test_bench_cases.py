@@ -42,3 +42,10 @@ def test_summary_takes_medians_and_the_dam_break_ratio_of_each_round():
     assert block["dam_break_over_this_dynamic"] == pytest.approx(1.5)
     assert summary[("dam_break_3d", 2)]["dam_break_over_this"] == pytest.approx(1.0)
     assert summary[("elastic_block_3d", 1)]["dam_break_over_this"] is None  # no dam break at 1 thread
+
+
+def test_bench_refuses_fewer_than_one_round(capsys):
+    from engine.cli import main
+
+    assert main(["bench", "--case", "elastic_block_3d", "--rounds", "0"]) == 2
+    assert "--rounds" in capsys.readouterr().err
