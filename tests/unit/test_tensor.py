@@ -1,8 +1,7 @@
-"""The closed-form largest eigenvalue against LAPACK, and the artificial stress that skips the Jacobi rotations
-for a stress without a tensile principal value against the one that always takes them."""
+"""The closed-form largest eigenvalue, and the artificial stress that skips the Jacobi rotations for a stress
+without a tensile principal value, against LAPACK."""
 import numpy as np
 import pytest
-from numba import njit
 
 from engine.materials.elastic import artificial_stress
 from engine.materials.tensor import (
@@ -10,7 +9,6 @@ from engine.materials.tensor import (
     VOIGT_A,
     VOIGT_B,
     largest_eigenvalue,
-    symmetric_eigen,
 )
 
 
@@ -49,28 +47,28 @@ def test_largest_eigenvalue_is_exact_for_diagonal_and_zero_tensors():
     assert largest_eigenvalue(np.zeros((3, 3))) == 0.0
 
 
-@njit
-def _artificial_stress_always_rotated(sigma, density, epsilon, out6, values, vectors):
-    """The artificial stress as it was before the skip: every stress through the Jacobi rotations."""
-    symmetric_eigen(sigma, values, vectors)
-    for k in range(6):
-        a, b = VOIGT_A[k], VOIGT_B[k]
-        acc = 0.0
-        for e in range(3):
-            if values[e] > 0.0:
-                acc += -epsilon * values[e] / (density * density) * vectors[a, e] * vectors[b, e]
-        out6[k] = acc
+def _artificial_stress_by_lapack(sigma, density, epsilon):
+    """Monaghan/Gray R in Voigt order from LAPACK's eigenpairs: -epsilon lambda / rho^2 v v^T over tensile lambda."""
+    values, vectors = np.linalg.eigh(sigma)
+    r = sum(-epsilon * lam / density ** 2 * np.outer(v, v) for lam, v in zip(values, vectors.T) if lam > 0.0)
+    return np.array([np.asarray(r)[a, b] if np.ndim(r) else 0.0 for a, b in zip(VOIGT_A, VOIGT_B)])
 
 
 @pytest.mark.parametrize("shift", [-1.0, -1e-6, 0.0, 1e-9, 1.0])
-def test_artificial_stress_with_the_skip_equals_the_rotated_one(shift):
-    # shift moves the largest principal stress across zero (in units of the tensor's scale), where the skip
-    # decides: the two must agree bit for bit on both sides of it
+def test_artificial_stress_skips_only_stresses_without_tension(shift):
+    # shift puts the largest principal stress at shift x the tensor's scale: below zero the skip must give
+    # exactly zero (LAPACK finds no tensile value either); at and above zero the rotations run and must agree
+    # with LAPACK's eigenpairs to round-off of epsilon |sigma| / rho^2
     rng = np.random.default_rng(11)
+    density, epsilon = 2650.0, 0.3
     for a in _hard_cases(rng, 200):
         scale = np.abs(a).max()
         sigma = a - (np.linalg.eigvalsh(a)[-1] - shift * scale) * np.eye(3)
-        got, want = np.zeros(6), np.zeros(6)
-        artificial_stress(sigma.copy(), 2650.0, 0.3, got, np.empty(3), np.empty((3, 3)))
-        _artificial_stress_always_rotated(sigma.copy(), 2650.0, 0.3, want, np.empty(3), np.empty((3, 3)))
-        assert np.array_equal(got, want)
+        sigma = 0.5 * (sigma + sigma.T)  # symmetric to the last bit, as full_tensor makes it
+        got = np.full(6, np.nan)
+        artificial_stress(sigma.copy(), density, epsilon, got, np.empty(3), np.empty((3, 3)))
+        want = _artificial_stress_by_lapack(sigma, density, epsilon)
+        if shift < 0.0:
+            assert np.array_equal(got, np.zeros(6)) and np.array_equal(want, np.zeros(6))
+        else:
+            assert np.abs(got - want).max() <= 1e-12 * epsilon * np.abs(sigma).max() / density ** 2
