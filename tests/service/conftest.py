@@ -22,6 +22,12 @@ from tests.conftest import ROOT, poll
 FAST = {"threads_per_job": 1, "lease_s": 3.0, "poll_s": 0.1, "cancel_grace_s": 2.0, "warmup": False}
 
 
+# A new connection per request: uvicorn closes a connection idle for 5 s (timeout_keep_alive), and a request that
+# a client sends on it as it closes gets no answer ("Server disconnected without sending a response", a POST of
+# tests/web/test_form.py after a browser test's idle seconds, once in CI).
+FRESH_CONNECTIONS = httpx.Limits(max_keepalive_connections=0)
+
+
 @contextmanager
 def live_app(settings: Settings, *, run_workers: bool = False) -> Iterator[httpx.Client]:
     """The app served by uvicorn in a thread on a free loopback port; yields a client bound to it."""
@@ -32,7 +38,8 @@ def live_app(settings: Settings, *, run_workers: bool = False) -> Iterator[httpx
     thread.start()
     try:
         poll(lambda: server.started, 20, "uvicorn to start")
-        with httpx.Client(base_url=f"http://127.0.0.1:{sock.getsockname()[1]}", timeout=30) as client:
+        with httpx.Client(base_url=f"http://127.0.0.1:{sock.getsockname()[1]}", timeout=30,
+                          limits=FRESH_CONNECTIONS) as client:
             yield client
     finally:
         server.should_exit = True

@@ -12,7 +12,7 @@ import pytest
 
 from service.config import Settings
 from tests.conftest import ROOT
-from tests.service.conftest import FAST, live_app
+from tests.service.conftest import FAST, FRESH_CONNECTIONS, live_app
 
 CHROMIUM = Path("/usr/bin/chromium")
 ARTIFACTS = ROOT / "test-artifacts" / "web"
@@ -38,7 +38,7 @@ def service(warm_engine, web_settings: Settings) -> Iterator[str]:
 
 @pytest.fixture(scope="module")
 def api(service: str) -> Iterator[httpx.Client]:
-    with httpx.Client(base_url=service, timeout=30) as client:
+    with httpx.Client(base_url=service, timeout=30, limits=FRESH_CONNECTIONS) as client:
         yield client
 
 
