@@ -109,7 +109,7 @@ def artificial_stress(sigma, density, epsilon, out6, values, vectors):
     for tensile sigma_aa, 0 otherwise; rotated back and written as 6 components. sigma is overwritten;
     values (3,) and vectors (3, 3) are scratch. A stress whose largest principal value is below zero by more
     than the closed form's error (engine.materials.tensor.largest_eigenvalue) has no tensile one: R = 0 without
-    the eigenvectors (most solid particles, and the Jacobi rotations were most of the pressure pass).
+    the eigenvectors (most solid particles; the rotations were about half of elastic_block_3d's pressure pass).
     """
     magnitude = 0.0
     for a in range(3):

@@ -30,17 +30,27 @@ def largest_eigenvalue(a):
     """Largest eigenvalue of a symmetric 3x3 matrix in closed form (Smith 1961, Commun. ACM 4(4) 168: the
     trigonometric roots of the characteristic cubic), a quarter of `symmetric_eigen`'s cost. Where the two
     largest eigenvalues (nearly) coincide it is accurate to about sqrt(machine epsilon) of the matrix's spread,
-    LARGEST_EIGENVALUE_TOLERANCE of its largest component at most; exact for a diagonal matrix."""
-    off = a[0, 1] * a[0, 1] + a[0, 2] * a[0, 2] + a[1, 2] * a[1, 2]
+    LARGEST_EIGENVALUE_TOLERANCE of its largest component at most; exact for a diagonal matrix. Computed on the
+    matrix scaled by its largest component: the cubic's squares and cubes of stresses under- or overflow below
+    about 1e-103 and above 1e102 (a division by zero at 1e-110 Pa, measured without the scaling)."""
+    scale = 0.0
+    for r in range(3):
+        for c in range(3):
+            scale = max(scale, abs(a[r, c]))
+    if scale == 0.0:
+        return 0.0
+    m00, m11, m22 = a[0, 0] / scale, a[1, 1] / scale, a[2, 2] / scale
+    m01, m02, m12 = a[0, 1] / scale, a[0, 2] / scale, a[1, 2] / scale
+    off = m01 * m01 + m02 * m02 + m12 * m12
     if off == 0.0:
         return max(a[0, 0], a[1, 1], a[2, 2])
-    q = (a[0, 0] + a[1, 1] + a[2, 2]) / 3.0
-    b00, b11, b22 = a[0, 0] - q, a[1, 1] - q, a[2, 2] - q
-    p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * off) / 6.0)
-    det = (b00 * (b11 * b22 - a[1, 2] * a[1, 2]) - a[0, 1] * (a[0, 1] * b22 - a[1, 2] * a[0, 2])
-           + a[0, 2] * (a[0, 1] * a[1, 2] - b11 * a[0, 2]))
-    half_det = min(max(det / (2.0 * p * p * p), -1.0), 1.0)  # det((A - q I) / p) / 2, in [-1, 1]
-    return q + 2.0 * p * math.cos(math.acos(half_det) / 3.0)
+    q = (m00 + m11 + m22) / 3.0
+    b00, b11, b22 = m00 - q, m11 - q, m22 - q
+    p = math.sqrt((b00 * b00 + b11 * b11 + b22 * b22 + 2.0 * off) / 6.0)  # > 0: off > 0
+    b00, b11, b22, b01, b02, b12 = b00 / p, b11 / p, b22 / p, m01 / p, m02 / p, m12 / p  # B = (M - q I) / p
+    det = b00 * (b11 * b22 - b12 * b12) - b01 * (b01 * b22 - b12 * b02) + b02 * (b01 * b12 - b11 * b02)
+    half_det = min(max(0.5 * det, -1.0), 1.0)  # det(B) / 2, in [-1, 1]
+    return scale * (q + 2.0 * p * math.cos(math.acos(half_det) / 3.0))
 
 
 @inline

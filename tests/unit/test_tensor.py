@@ -42,8 +42,23 @@ def test_largest_eigenvalue_matches_lapack_within_its_stated_tolerance():
     assert worst < LARGEST_EIGENVALUE_TOLERANCE / 2, worst
 
 
+@pytest.mark.parametrize("scale", [1e-200, 1e-110, 1e150, 1e250])
+def test_largest_eigenvalue_holds_at_extreme_magnitudes(scale):
+    # the stress ahead of a wave front decays to tiny values; p^3 of the unscaled formula under- or overflows
+    # there (a division by zero at 1e-110, measured before the matrix was scaled by its largest component)
+    rng = np.random.default_rng(3)
+    for values in ([1.0, 2.0, -3.0], [2.0, 2.0, -1.0], [-1.0, -1.0, 4.0]):
+        a = _rotated(np.asarray(values), rng) * scale
+        exact = np.linalg.eigvalsh(a)[-1]
+        assert abs(largest_eigenvalue(a) - exact) <= LARGEST_EIGENVALUE_TOLERANCE * np.abs(a).max()
+
+
 def test_largest_eigenvalue_is_exact_for_diagonal_and_zero_tensors():
     assert largest_eigenvalue(np.diag([-3.0, 2.5, 1.0])) == 2.5
+    # an isotropic stress with a shear whose square is subnormal once scaled: p ~ 6e-161, whose cube is 0
+    nearly_isotropic = -2.0e6 * np.eye(3)
+    nearly_isotropic[0, 1] = nearly_isotropic[1, 0] = 2e-154  # 1e-160 of the largest: its square is subnormal
+    assert largest_eigenvalue(nearly_isotropic) == pytest.approx(-2.0e6, rel=1e-15)
     assert largest_eigenvalue(np.zeros((3, 3))) == 0.0
 
 
