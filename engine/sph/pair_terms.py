@@ -6,17 +6,18 @@ from engine.materials.table import ALPHA, BETA, SOUND
 
 
 @inline
-def artificial_viscosity(vr, r2, h, row_i, row_j, rho_i, rho_j):
-    """Monaghan Pi_ij, paper 000 eqs. 16-18 (phi = 0.1 h); mixed pairs take the mean alpha, beta, c.
+def artificial_viscosity(vr, r2, h, table, mat_i, mat_j, rho_i, rho_j):
+    """Monaghan Pi_ij, paper 000 eqs. 16-18 (phi = 0.1 h); mixed pairs take the mean alpha, beta, c of the
+    material table's rows mat_i and mat_j.
 
     vr = v_ij . r_ij [m^2/s]; returns Pi_ij [m^5 / (kg s^2)], zero for separating pairs.
     """
     if vr >= 0.0:
         return 0.0
     lam = h * vr / (r2 + 0.01 * h * h)
-    alpha = 0.5 * (row_i[ALPHA] + row_j[ALPHA])
-    beta = 0.5 * (row_i[BETA] + row_j[BETA])
-    c_bar = 0.5 * (row_i[SOUND] + row_j[SOUND])
+    alpha = 0.5 * (table[mat_i, ALPHA] + table[mat_j, ALPHA])
+    beta = 0.5 * (table[mat_i, BETA] + table[mat_j, BETA])
+    c_bar = 0.5 * (table[mat_i, SOUND] + table[mat_j, SOUND])
     return (-alpha * c_bar * lam + beta * lam * lam) / (0.5 * (rho_i + rho_j))
 
 

@@ -140,22 +140,22 @@ def _both(real, s_i, inv_j, j, k):
 
 
 @inline
-def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso):
+def fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso):
     """Water on water: eq. 12 pressure and viscosity, Morris et al. (1997) laminar viscosity (paper 004
     eq. 32); within one fluid, delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic
     correction of Fourtakas et al. 2019) and XSPH."""
     h = prm.h
     ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
-    if row_i[VISC] > 0.0:
-        visc = laminar_viscosity(f, r2, h, m_j, row_i[VISC], row_j[VISC], rho_i, rho_j)
+    if table[mat_i, VISC] > 0.0:
+        visc = laminar_viscosity(f, r2, h, m_j, table[mat_i, VISC], table[mat_j, VISC], rho_i, rho_j)
         ax += visc * vx
         ay += visc * vy
         az += visc * vz
     drho = sx = sy = sz = 0.0
-    if ints[MAT, j] == ints[MAT, i]:
+    if mat_j == mat_i:
         if prm.density_diffusion > 0.0:
-            drho = density_diffusion(prm.density_diffusion, h, row_i[SOUND], row_i[RHO0], prm.gravity, dz, rho_i,
-                                     rho_j, f, r2, m_j / rho_j)
+            drho = density_diffusion(prm.density_diffusion, h, table[mat_i, SOUND], table[mat_i, RHO0], prm.gravity,
+                                     dz, rho_i, rho_j, f, r2, m_j / rho_j)
         if prm.xsph_epsilon > 0.0:
             w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
             sx, sy, sz = -w * vx, -w * vy, -w * vz
@@ -163,8 +163,8 @@ def fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy,
 
 
 @inline
-def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg,
-         iso, s_i, grad_v, moment, hg, hourglass_i):
+def wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j,
+         vdotg, iso, s_i, grad_v, moment, hg, hourglass_i):
     """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
     law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
     extrapolated velocity; for a solid, both deviatoric stresses (the wall's mirrors the solid's) and the wall
@@ -179,8 +179,9 @@ def wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, v
                                    dx, dy, dz, gx, gy, gz)
     else:
         ax, ay, az = _force(m_j, iso, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, gx, gy, gz)
-        if row_i[VISC] > 0.0 and ints[WALLCOND, j] != FREE_SLIP:
-            visc = laminar_viscosity(f, r2, h, m_j, row_i[VISC], row_i[VISC], rho_i, rho_j)
+        mu = table[mat_i, VISC]
+        if mu > 0.0 and ints[WALLCOND, j] != FREE_SLIP:
+            visc = laminar_viscosity(f, r2, h, m_j, mu, mu, rho_i, rho_j)
             ax += visc * (real[VEL, i] - real[VBC, j])
             ay += visc * (real[VEL + 1, i] - real[VBC + 1, j])
             az += visc * (real[VEL + 2, i] - real[VBC + 2, j])
@@ -315,7 +316,7 @@ def store_surface_normal(real, i, sums, h):
 
 
 @inline
-def solid_contact(real, i, row_i, row_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, m_j, vdotg, pi_ij):
+def solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, m_j, vdotg, pi_ij):
     """Solids of different bodies: a frictionless penalty contact that pushes and never pulls, the contact of
     DEM and of SPH contact algorithms. Two particles closer than one lattice spacing dx push apart along
     their line with a spring k (dx - r), k = M_ij dx^(dim - 2), M_ij = 2 M_i M_j / (M_i + M_j) the series
@@ -330,7 +331,7 @@ def solid_contact(real, i, row_i, row_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy,
     overlap = prm.spacing - r
     ax = ay = az = de = 0.0
     if overlap > 0.0:
-        mod_i, mod_j = row_i[RHO0] * row_i[SOUND] ** 2, row_j[RHO0] * row_j[SOUND] ** 2
+        mod_i, mod_j = table[mat_i, RHO0] * table[mat_i, SOUND] ** 2, table[mat_j, RHO0] * table[mat_j, SOUND] ** 2
         stiffness = 2.0 * mod_i * mod_j / (mod_i + mod_j) * (prm.spacing if prm.dimension == 3 else 1.0)
         push = stiffness * overlap / (real[prm.mass_row, i] * r)
         ax, ay, az = push * dx, push * dy, push * dz
@@ -342,7 +343,7 @@ def solid_contact(real, i, row_i, row_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy,
 
 
 @inline
-def two_phase(real, j, solid_i, row_soil, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg,
+def two_phase(real, j, solid_i, table, mat_soil, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg,
               sums):
     """Water and a two-phase solid (a soil, a saturated rock), which share their space (paper 004 §2; the mixture
     of Bui et al. 2007): no contact pressure, only the interaction of the two continua, the solid's stress being
@@ -368,8 +369,8 @@ def two_phase(real, j, solid_i, row_soil, prm, r, dx, dy, dz, gx, gy, gz, vx, vy
       the soil's spacing with the water's own density (their volume is the pore water's over n).
     """
     w = kernel_value(r / prm.h, prm.kernel, prm.sigma)
-    n = row_soil[POROSITY]
-    c_drag = row_soil[DARCY] * (1.0 + row_soil[FORCHHEIMER] * n * math.sqrt(vx * vx + vy * vy + vz * vz))
+    n = table[mat_soil, POROSITY]
+    c_drag = table[mat_soil, DARCY] * (1.0 + table[mat_soil, FORCHHEIMER] * n * math.sqrt(vx * vx + vy * vy + vz * vz))
     vol_j = m_j / rho_j
     if solid_i:
         drag = -n * vol_j * w * c_drag / rho_i

@@ -13,6 +13,10 @@ solid volume V) in saturation_degree: 1 in full pores (a soil, a bcc rock), ~0.5
 (a checkered rock); it weighs the pore pressure's push on the grains (Bishop's 1959 chi).
 Wall particles carry an extrapolated pressure and the density and mass it gives in their neighbours'
 law (engine.boundaries.walls); a wall neighbour j of particle i takes i's material parameters.
+The pair functions read the material table as table[mat, column], never through a row view table[mat]: Numba
+counts a view's references with atomic increments on the table's one header, which every thread then
+contends for at every pair (measured, 2 threads, on saved 20-step states: the dam break's pair loop 97-99 ->
+70-72 ms, the waterjet's 39-40 -> 34 ms, with bit-identical and round-off-identical rates).
 """
 from __future__ import annotations
 
@@ -130,7 +134,8 @@ def _pore_pressure_push(real, i, row, sums, mats):
 def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, grad_v, moment, hg, hg_mats, s_full,
               ds, sums):
     h = prm.h
-    row_i = table[ints[MAT, i]]
+    mat_i = ints[MAT, i]
+    row_i = table[mat_i]  # once per particle (see the module docstring)
     solid_i = row_i[IS_SOLID] > 0.0
     xi, yi, zi = real[POS, i], real[POS + 1, i], real[POS + 2, i]
     vxi, vyi, vzi = real[VEL, i], real[VEL + 1, i], real[VEL + 2, i]
@@ -169,7 +174,7 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
             if wall_j and solid_i and walls.is_free_slip(real, j):  # the velocity it shows a solid
                 vx, vy, vz = vxi - real[VBC, j], vyi - real[VBC + 1, j], vzi - real[VBC + 2, j]
             cls = pairs.pair_class(classes, ints, i, j, wall_j)
-            row_j = row_i if wall_j else table[ints[MAT, j]]
+            mat_j = mat_i if wall_j else ints[MAT, j]
             rho_j, m_j = real[RHO, j], real[prm.mass_row, j]  # walls: set from their extrapolated pressure
             p_j = real[PRES, j] - prm.ambient_pressure
             if wall_j and prm.two_phase and not solid_i:  # the wall's water state (engine.boundaries.walls)
@@ -183,30 +188,30 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
                 approach = pairs.normal_approach(real, i if solid_i else j, vx, vy, vz, dx, dy, dz)
             else:
                 approach = vx * dx + vy * dy + vz * dz
-            pi_ij = artificial_viscosity(approach, r2, h, row_i, row_j, rho_i, rho_j)
+            pi_ij = artificial_viscosity(approach, r2, h, table, mat_i, mat_j, rho_i, rho_j)
             if pi_ij != 0.0 and solid_i and (cls == pairs.SOLID_SOLID or cls == pairs.WALL_PAIR):
                 pi_ij *= pairs.debris_viscosity_scale(real, ints, i, j, wall_j)
             iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij  # eq. 12's isotropic factor
             if cls == pairs.FLUID_FLUID:
-                share = pairs.fluid_fluid(ints, i, j, row_i, row_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
+                share = pairs.fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
                                           rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
-                share = pairs.wall(real, ints, i, j, row_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
-                                   rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i)
+                share = pairs.wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy,
+                                   vz, rho_i, rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
                                           vdotg, iso, s_i, art_stress, grad_v, moment, hg, hourglass_i, sums,
                                           porous_i)
             elif cls == pairs.SOLID_CONTACT:
-                share = pairs.solid_contact(real, i, row_i, row_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, m_j,
-                                            vdotg, pi_ij)
+                share = pairs.solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz,
+                                            m_j, vdotg, pi_ij)
             elif cls == pairs.TWO_PHASE:
-                share = pairs.two_phase(real, j, solid_i, row_i if solid_i else row_j, prm, r, dx, dy, dz, gx, gy,
-                                        gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
+                share = pairs.two_phase(real, j, solid_i, table, mat_i if solid_i else mat_j, prm, r, dx, dy, dz, gx,
+                                        gy, gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
             else:
                 wetted = True
                 share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rho_j, m_j,
-                                          vdotg, pi_ij, row_i[RHO0] if not solid_i else row_j[RHO0])
+                                          vdotg, pi_ij, table[mat_j if solid_i else mat_i, RHO0])
             ax += share[0]
             ay += share[1]
             az += share[2]
