@@ -140,7 +140,8 @@ def _both(real, s_i, inv_j, j, k):
 
 
 @inline
-def fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso):
+def fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg,
+                iso):
     """Water on water: eq. 12 pressure and viscosity, Morris et al. (1997) laminar viscosity (paper 004
     eq. 32); within one fluid, delta-SPH density diffusion (Molteni & Colagrossi 2009, hydrostatic
     correction of Fourtakas et al. 2019) and XSPH."""
@@ -154,8 +155,8 @@ def fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, 
     drho = sx = sy = sz = 0.0
     if mat_j == mat_i:
         if prm.density_diffusion > 0.0:
-            drho = density_diffusion(prm.density_diffusion, h, table[mat_i, SOUND], table[mat_i, RHO0], prm.gravity,
-                                     dz, rho_i, rho_j, f, r2, m_j / rho_j)
+            drho = density_diffusion(prm.density_diffusion, h, table[mat_i, SOUND], table[mat_i, RHO0],
+                                     prm.gravity, dz, rho_i, rho_j, f, r2, m_j / rho_j)
         if prm.xsph_epsilon > 0.0:
             w = kernel_value(r / h, prm.kernel, prm.sigma) * m_j / (0.5 * (rho_i + rho_j))
             sx, sy, sz = -w * vx, -w * vy, -w * vz
@@ -163,8 +164,8 @@ def fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, 
 
 
 @inline
-def wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, rho_j, m_j,
-         vdotg, iso, s_i, grad_v, moment, hg, hourglass_i):
+def wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i,
+         rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i):
     """A wall neighbour (engine.boundaries.walls: extrapolated pressure, the density and mass it gives in i's
     law, i's material parameters): eq. 12 pressure; for water, the no-slip viscous term against the wall's
     extrapolated velocity; for a solid, both deviatoric stresses (the wall's mirrors the solid's) and the wall
@@ -316,7 +317,8 @@ def store_surface_normal(real, i, sums, h):
 
 
 @inline
-def solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, m_j, vdotg, pi_ij):
+def solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, m_j, vdotg,
+                  pi_ij):
     """Solids of different bodies: a frictionless penalty contact that pushes and never pulls, the contact of
     DEM and of SPH contact algorithms. Two particles closer than one lattice spacing dx push apart along
     their line with a spring k (dx - r), k = M_ij dx^(dim - 2), M_ij = 2 M_i M_j / (M_i + M_j) the series
@@ -331,7 +333,8 @@ def solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, 
     overlap = prm.spacing - r
     ax = ay = az = de = 0.0
     if overlap > 0.0:
-        mod_i, mod_j = table[mat_i, RHO0] * table[mat_i, SOUND] ** 2, table[mat_j, RHO0] * table[mat_j, SOUND] ** 2
+        mod_i = table[mat_i, RHO0] * table[mat_i, SOUND] ** 2
+        mod_j = table[mat_j, RHO0] * table[mat_j, SOUND] ** 2
         stiffness = 2.0 * mod_i * mod_j / (mod_i + mod_j) * (prm.spacing if prm.dimension == 3 else 1.0)
         push = stiffness * overlap / (real[prm.mass_row, i] * r)
         ax, ay, az = push * dx, push * dy, push * dz
@@ -343,8 +346,8 @@ def solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, 
 
 
 @inline
-def two_phase(real, j, solid_i, table, mat_soil, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg,
-              sums):
+def two_phase(real, j, solid_i, table, mat_soil, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_i, p_j,
+              rho_j, m_j, vdotg, sums):
     """Water and a two-phase solid (a soil, a saturated rock), which share their space (paper 004 §2; the mixture
     of Bui et al. 2007): no contact pressure, only the interaction of the two continua, the solid's stress being
     the effective stress (the failure criteria read it as it is: the pore pressure is counted once, here).
@@ -370,7 +373,8 @@ def two_phase(real, j, solid_i, table, mat_soil, prm, r, dx, dy, dz, gx, gy, gz,
     """
     w = kernel_value(r / prm.h, prm.kernel, prm.sigma)
     n = table[mat_soil, POROSITY]
-    c_drag = table[mat_soil, DARCY] * (1.0 + table[mat_soil, FORCHHEIMER] * n * math.sqrt(vx * vx + vy * vy + vz * vz))
+    speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+    c_drag = table[mat_soil, DARCY] * (1.0 + table[mat_soil, FORCHHEIMER] * n * speed)
     vol_j = m_j / rho_j
     if solid_i:
         drag = -n * vol_j * w * c_drag / rho_i

@@ -193,21 +193,23 @@ def rates_of(real, ints, i, grid, table, classes, art_stress, prm, ranges, s_i, 
                 pi_ij *= pairs.debris_viscosity_scale(real, ints, i, j, wall_j)
             iso = p_i / (rho_i * rho_i) + p_j / (rho_j * rho_j) + pi_ij  # eq. 12's isotropic factor
             if cls == pairs.FLUID_FLUID:
-                share = pairs.fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz, rho_i,
-                                          rho_j, m_j, vdotg, iso)
+                share = pairs.fluid_fluid(table, mat_i, mat_j, prm, r, r2, f, dz, gx, gy, gz, vx, vy, vz,
+                                          rho_i, rho_j, m_j, vdotg, iso)
             elif cls == pairs.WALL_PAIR:
-                share = pairs.wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy, gz, vx, vy,
-                                   vz, rho_i, rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg, hourglass_i)
+                share = pairs.wall(real, ints, i, j, table, mat_i, solid_i, prm, r2, f, dx, dy, dz, gx, gy,
+                                   gz, vx, vy, vz, rho_i, rho_j, m_j, vdotg, iso, s_i, grad_v, moment, hg,
+                                   hourglass_i)
             elif cls == pairs.SOLID_SOLID:
                 share = pairs.solid_solid(real, ints, i, j, prm, r, r2, dx, dy, dz, gx, gy, gz, vx, vy, vz, rho_j, m_j,
                                           vdotg, iso, s_i, art_stress, grad_v, moment, hg, hourglass_i, sums,
                                           porous_i)
             elif cls == pairs.SOLID_CONTACT:
-                share = pairs.solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx, vy, vz,
-                                            m_j, vdotg, pi_ij)
+                share = pairs.solid_contact(real, i, table, mat_i, mat_j, prm, r, dx, dy, dz, gx, gy, gz, vx,
+                                            vy, vz, m_j, vdotg, pi_ij)
             elif cls == pairs.TWO_PHASE:
-                share = pairs.two_phase(real, j, solid_i, table, mat_i if solid_i else mat_j, prm, r, dx, dy, dz, gx,
-                                        gy, gz, vx, vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
+                mat_soil = mat_i if solid_i else mat_j
+                share = pairs.two_phase(real, j, solid_i, table, mat_soil, prm, r, dx, dy, dz, gx, gy, gz, vx,
+                                        vy, vz, rho_i, p_j, rho_j, m_j, vdotg, sums)
             else:
                 wetted = True
                 share = pairs.fluid_solid(real, i, j, solid_i, gx, gy, gz, vx, vy, vz, rho_i, p_i, p_j, rho_j, m_j,
